@@ -1,0 +1,126 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   BEDLOAD: Lagrangian bed-load sediment transport for LAMMPS.
+
+   Physics kernels: small, stateless, inline functions shared by the styles
+   and by the C++ unit tests. No LAMMPS headers here, so the tests and the
+   styles call exactly the same code. Units are whatever the input script
+   uses (CGS in the reference cases: cm, g, s).
+------------------------------------------------------------------------- */
+
+#ifndef BEDLOAD_KERNELS_H
+#define BEDLOAD_KERNELS_H
+
+#include <Eigen/Core>
+#include <cmath>
+
+namespace BEDLOAD {
+
+using Vec3 = Eigen::Vector3d;
+
+constexpr double kPi = 3.14159265358979323846;
+
+// ---------------------------------------------------------------------
+// Sphere geometry (MODEL.md Eq. 1: A2 = pi/4, A3 = pi/6)
+// ---------------------------------------------------------------------
+
+inline double sphere_volume(double diameter)
+{
+  return kPi / 6.0 * diameter * diameter * diameter;
+}
+
+inline double sphere_projected_area(double diameter)
+{
+  return 0.25 * kPi * diameter * diameter;
+}
+
+// ---------------------------------------------------------------------
+// Drag law (MODEL.md Eq. 2): C_D = cd_inf + c_re / Re, Re = d |w| / nu
+// ---------------------------------------------------------------------
+
+struct DragLaw {
+  double cd_inf = 0.4;    // Newton-regime drag coefficient (dimensionless)
+  double c_re = 24.0;     // Stokes coefficient: C_D -> c_re / Re as Re -> 0
+};
+
+inline double particle_reynolds(double slip_speed, double diameter, double nu)
+{
+  return diameter * slip_speed / nu;
+}
+
+inline double drag_coefficient_cd(double reynolds, const DragLaw &law)
+{
+  return law.cd_inf + law.c_re / reynolds;
+}
+
+// Drag force per unit slip velocity (mass/time): F_drag = beta * (U - u_p).
+// Written as C_D |w| = cd_inf |w| + c_re nu / d so that it stays finite at Re -> 0.
+inline double drag_beta(double slip_speed, double diameter, double rho_fluid, double nu,
+                        const DragLaw &law)
+{
+  return 0.5 * rho_fluid * sphere_projected_area(diameter) *
+      (law.cd_inf * slip_speed + law.c_re * nu / diameter);
+}
+
+inline Vec3 drag_force(const Vec3 &slip, double diameter, double rho_fluid, double nu,
+                       const DragLaw &law)
+{
+  return drag_beta(slip.norm(), diameter, rho_fluid, nu, law) * slip;
+}
+
+// ---------------------------------------------------------------------
+// Mean-flow profile (MODEL.md section 1): logarithmic law over a rough bed
+// ---------------------------------------------------------------------
+
+struct LogLaw {
+  double ustar = 0.0;    // shear velocity u* (length/time)
+  double kappa = 0.4;    // von Karman constant
+  double ks = 1.0;       // equivalent sand roughness k_s (length)
+  double datum = 0.0;    // height of the mean bed plane y = 0 (length)
+};
+
+// U(y) = (u*/kappa) ln(30 (y - datum) / k_s) above y - datum = k_s/30, zero below.
+inline double log_law_velocity(double height, const LogLaw &law)
+{
+  const double above_bed = height - law.datum;
+  if (above_bed * 30.0 <= law.ks) return 0.0;
+  return law.ustar / law.kappa * std::log(30.0 * above_bed / law.ks);
+}
+
+// ---------------------------------------------------------------------
+// Exponential integrator for du/dt = a + lambda (U - u), with a (acceleration from
+// every force but drag), lambda = beta / M (1/time) and U frozen over the interval.
+// Exact for constant a, lambda, U, so stable for any lambda * dt (stiff drag).
+// ---------------------------------------------------------------------
+
+// phi1(z) = (1 - exp(-z)) / z,  phi2(z) = (z - 1 + exp(-z)) / z^2; series below 1e-2
+// because both forms cancel there (error of the truncated series < 1e-16).
+inline double phi1(double z)
+{
+  if (z < 1.0e-2) return 1.0 + z * (-0.5 + z * (1.0 / 6 + z * (-1.0 / 24 + z * (1.0 / 120 - z / 720))));
+  return -std::expm1(-z) / z;
+}
+
+inline double phi2(double z)
+{
+  if (z < 1.0e-2)
+    return 0.5 + z * (-1.0 / 6 + z * (1.0 / 24 + z * (-1.0 / 120 + z * (1.0 / 720 - z / 5040))));
+  return (z + std::expm1(-z)) / (z * z);
+}
+
+// Velocity after time h: u(h) = u0 + h phi1(lambda h) (a + lambda (U - u0)).
+inline Vec3 relaxed_velocity(const Vec3 &u0, const Vec3 &accel, const Vec3 &flow,
+                             double lambda, double h)
+{
+  return u0 + (h * phi1(lambda * h)) * (accel + lambda * (flow - u0));
+}
+
+// Displacement over time h: x(h) - x0 = u0 h + h^2 phi2(lambda h) (a + lambda (U - u0)).
+inline Vec3 relaxed_displacement(const Vec3 &u0, const Vec3 &accel, const Vec3 &flow,
+                                 double lambda, double h)
+{
+  return u0 * h + (h * h * phi2(lambda * h)) * (accel + lambda * (flow - u0));
+}
+
+}    // namespace BEDLOAD
+
+#endif

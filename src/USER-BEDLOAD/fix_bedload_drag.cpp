@@ -1,0 +1,626 @@
+/* ----------------------------------------------------------------------
+   BEDLOAD: Lagrangian bed-load sediment transport for LAMMPS.
+   fix bedload/drag: fluid forces of MODEL.md Eq. 1 with an exponential
+   (exponential-time-differencing) velocity-Verlet integrator.
+------------------------------------------------------------------------- */
+
+#include "fix_bedload_drag.h"
+
+#include "atom.h"
+#include "citeme.h"
+#include "comm.h"
+#include "domain.h"
+#include "error.h"
+#include "force.h"
+#include "group.h"
+#include "input.h"
+#include "memory.h"
+#include "modify.h"
+#include "update.h"
+#include "utils.h"
+#include "variable.h"
+
+#include <cmath>
+#include <cstring>
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+using BEDLOAD::Vec3;
+
+static const char cite_bedload[] =
+    "BEDLOAD package (Gotoh, Tsujimoto & Nakagawa model):\n\n"
+    "@Article{Gotoh94,\n"
+    " author = {H. Gotoh and T. Tsujimoto and H. Nakagawa},\n"
+    " title = {Role of inter-particle collision in bed-load transport},\n"
+    " journal = {Proc. JSCE (J. Hydraulic, Coastal and Environmental Eng.)},\n"
+    " year = 1994\n"
+    "}\n\n";
+
+namespace {
+int axis_index(const char *name)
+{
+  if (strcmp(name, "x") == 0) return 0;
+  if (strcmp(name, "y") == 0) return 1;
+  if (strcmp(name, "z") == 0) return 2;
+  return -1;
+}
+}    // namespace
+
+/* ---------------------------------------------------------------------- */
+
+FixBedloadDrag::FixBedloadDrag(LAMMPS *lmp, int narg, char **arg) :
+    Fix(lmp, narg, arg), rho_fluid(-1.0), nu_fluid(-1.0), drag_on(true), added_mass_coeff(0.5),
+    weight_on(false), gravity(0.0), weight_dir(0.0, -1.0, 0.0), flow_style(FLOW_NONE),
+    streamwise_axis(0), vertical_axis(1), flow_uniform(Vec3::Zero()), flow_var_index{-1, -1, -1},
+    flow_var_atom{false, false, false}, flow_var_value(Vec3::Zero()), dtv(0.0), dtf(0.0),
+    fluid_state(nullptr), nmax_state(0), force_local{0, 0, 0, 0, 0, 0},
+    force_total{0, 0, 0, 0, 0, 0}, force_reduced(false)
+{
+  if (lmp->citeme) lmp->citeme->add(cite_bedload);
+
+  if (!atom->radius_flag || !atom->rmass_flag)
+    error->all(FLERR,
+               "fix bedload/drag requires per-atom radius and mass (atom_style sphere), "
+               "atom_style {} has none",
+               atom->atom_style);
+
+  parse_args(narg, arg);
+
+  time_integrate = 1;
+  dynamic_group_allow = 1;
+
+  vector_flag = 1;
+  size_vector = 6;
+  global_freq = 1;
+  extvector = 1;
+
+  peratom_flag = 1;
+  size_peratom_cols = 4;
+  peratom_freq = 1;
+
+  FixBedloadDrag::grow_arrays(atom->nmax);
+  atom->add_callback(Atom::GROW);
+  for (int i = 0; i < atom->nlocal; i++)
+    for (int k = 0; k < 4; k++) fluid_state[i][k] = 0.0;
+}
+
+/* ---------------------------------------------------------------------- */
+
+FixBedloadDrag::~FixBedloadDrag()
+{
+  atom->delete_callback(id, Atom::GROW);
+  memory->destroy(fluid_state);
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixBedloadDrag::parse_args(int narg, char **arg)
+{
+  const int dim = domain->dimension;
+  bool have_fluid = false;
+  int iarg = 3;
+
+  // number of values following keyword arg[iarg]; stops with a message naming them
+  auto need = [&](const char *keyword, int count, const char *names) {
+    if (iarg + count >= narg)
+      error->all(FLERR, "fix bedload/drag: keyword '{}' needs {} value(s): {}", keyword, count,
+                 names);
+  };
+  auto number = [&](int i) { return utils::numeric(FLERR, arg[i], false, lmp); };
+
+  while (iarg < narg) {
+    const char *keyword = arg[iarg];
+    if (strcmp(keyword, "fluid") == 0) {
+      need("fluid", 2, "rho nu");
+      rho_fluid = number(iarg + 1);
+      nu_fluid = number(iarg + 2);
+      if (rho_fluid <= 0.0)
+        error->all(FLERR, "fix bedload/drag: keyword 'fluid' needs density rho > 0, got {}",
+                   rho_fluid);
+      if (nu_fluid <= 0.0)
+        error->all(FLERR,
+                   "fix bedload/drag: keyword 'fluid' needs kinematic viscosity nu > 0, got {}",
+                   nu_fluid);
+      have_fluid = true;
+      iarg += 3;
+    } else if (strcmp(keyword, "drag") == 0) {
+      if (iarg + 1 < narg && strcmp(arg[iarg + 1], "off") == 0) {
+        drag_on = false;
+        iarg += 2;
+        continue;
+      }
+      need("drag", 2, "CDinf cRe (or 'off')");
+      drag_law.cd_inf = number(iarg + 1);
+      drag_law.c_re = number(iarg + 2);
+      if (drag_law.cd_inf < 0.0 || drag_law.c_re < 0.0 ||
+          (drag_law.cd_inf == 0.0 && drag_law.c_re == 0.0))
+        error->all(FLERR,
+                   "fix bedload/drag: keyword 'drag' needs CDinf >= 0 and cRe >= 0, not both 0 "
+                   "(use 'drag off'), got {} {}",
+                   drag_law.cd_inf, drag_law.c_re);
+      drag_on = true;
+      iarg += 3;
+    } else if (strcmp(keyword, "addedmass") == 0) {
+      need("addedmass", 1, "CM");
+      added_mass_coeff = number(iarg + 1);
+      if (added_mass_coeff < 0.0)
+        error->all(FLERR, "fix bedload/drag: keyword 'addedmass' needs CM >= 0, got {}",
+                   added_mass_coeff);
+      iarg += 2;
+    } else if (strcmp(keyword, "weight") == 0) {
+      if (iarg + 1 < narg && strcmp(arg[iarg + 1], "off") == 0) {
+        weight_on = false;
+        iarg += 2;
+        continue;
+      }
+      need("weight", 4, "g gx gy gz (or 'off')");
+      gravity = number(iarg + 1);
+      weight_dir = Vec3(number(iarg + 2), number(iarg + 3), number(iarg + 4));
+      if (gravity <= 0.0)
+        error->all(FLERR, "fix bedload/drag: keyword 'weight' needs gravity g > 0, got {}",
+                   gravity);
+      if (weight_dir.norm() == 0.0)
+        error->all(FLERR, "fix bedload/drag: keyword 'weight' needs a non-zero direction gx gy gz");
+      if (dim == 2 && weight_dir[2] != 0.0)
+        error->all(FLERR,
+                   "fix bedload/drag: keyword 'weight' direction must have gz = 0 in 2d, got {}",
+                   weight_dir[2]);
+      weight_dir.normalize();
+      weight_on = true;
+      iarg += 5;
+    } else if (strcmp(keyword, "flow") == 0) {
+      if (iarg + 1 >= narg)
+        error->all(FLERR, "fix bedload/drag: keyword 'flow' needs a style: none, uniform, log or "
+                          "variable");
+      const char *style = arg[iarg + 1];
+      if (strcmp(style, "none") == 0) {
+        flow_style = FLOW_NONE;
+        iarg += 2;
+      } else if (strcmp(style, "uniform") == 0) {
+        iarg++;
+        need("flow uniform", 3, "Ux Uy Uz");
+        flow_uniform = Vec3(number(iarg + 1), number(iarg + 2), number(iarg + 3));
+        if (dim == 2 && flow_uniform[2] != 0.0)
+          error->all(FLERR, "fix bedload/drag: keyword 'flow uniform' needs Uz = 0 in 2d, got {}",
+                     flow_uniform[2]);
+        flow_style = FLOW_UNIFORM;
+        iarg += 4;
+      } else if (strcmp(style, "log") == 0) {
+        iarg++;
+        need("flow log", 4, "ustar kappa ks datum");
+        log_law.ustar = number(iarg + 1);
+        log_law.kappa = number(iarg + 2);
+        log_law.ks = number(iarg + 3);
+        log_law.datum = number(iarg + 4);
+        if (log_law.ustar < 0.0)
+          error->all(FLERR, "fix bedload/drag: keyword 'flow log' needs ustar >= 0, got {}",
+                     log_law.ustar);
+        if (log_law.kappa <= 0.0)
+          error->all(FLERR, "fix bedload/drag: keyword 'flow log' needs kappa > 0, got {}",
+                     log_law.kappa);
+        if (log_law.ks <= 0.0)
+          error->all(FLERR, "fix bedload/drag: keyword 'flow log' needs roughness ks > 0, got {}",
+                     log_law.ks);
+        flow_style = FLOW_LOG;
+        iarg += 5;
+      } else if (strcmp(style, "variable") == 0) {
+        iarg++;
+        need("flow variable", 3, "v_Ux v_Uy v_Uz (each v_name or NULL)");
+        for (int k = 0; k < 3; k++) {
+          const char *value = arg[iarg + 1 + k];
+          if (strcmp(value, "NULL") == 0) {
+            flow_var_name[k].clear();
+          } else if (strncmp(value, "v_", 2) == 0 && value[2] != '\0') {
+            flow_var_name[k] = value + 2;
+          } else {
+            error->all(FLERR,
+                       "fix bedload/drag: keyword 'flow variable' needs v_name or NULL for "
+                       "each component, got {}",
+                       value);
+          }
+        }
+        if (dim == 2 && !flow_var_name[2].empty())
+          error->all(FLERR, "fix bedload/drag: keyword 'flow variable' needs NULL for Uz in 2d");
+        flow_style = FLOW_VARIABLE;
+        iarg += 4;
+      } else {
+        error->all(FLERR,
+                   "fix bedload/drag: unknown flow style '{}' (valid: none, uniform, log, "
+                   "variable)",
+                   style);
+      }
+    } else if (strcmp(keyword, "axes") == 0) {
+      need("axes", 2, "streamwise vertical (x, y or z)");
+      streamwise_axis = axis_index(arg[iarg + 1]);
+      vertical_axis = axis_index(arg[iarg + 2]);
+      if (streamwise_axis < 0 || vertical_axis < 0 || streamwise_axis == vertical_axis)
+        error->all(FLERR,
+                   "fix bedload/drag: keyword 'axes' needs two different axes among x y z, "
+                   "got {} {}",
+                   arg[iarg + 1], arg[iarg + 2]);
+      if (dim == 2 && (streamwise_axis == 2 || vertical_axis == 2))
+        error->all(FLERR, "fix bedload/drag: keyword 'axes' must use x and y in 2d, got {} {}",
+                   arg[iarg + 1], arg[iarg + 2]);
+      iarg += 3;
+    } else {
+      error->all(FLERR,
+                 "fix bedload/drag: unknown keyword '{}' (valid: fluid, drag, addedmass, weight, "
+                 "flow, axes)",
+                 keyword);
+    }
+  }
+
+  if (!have_fluid)
+    error->all(FLERR, "fix bedload/drag: keyword 'fluid rho nu' is required");
+
+  if (flow_style == FLOW_LOG) {
+    const double top = domain->boxhi[vertical_axis];
+    if (log_law.datum + log_law.ks / 30.0 >= top)
+      error->all(FLERR,
+                 "fix bedload/drag: keyword 'flow log' needs datum + ks/30 below the top of the "
+                 "box ({}), got datum {}",
+                 top, log_law.datum);
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+int FixBedloadDrag::setmask()
+{
+  int mask = 0;
+  mask |= INITIAL_INTEGRATE;
+  mask |= FINAL_INTEGRATE;
+  return mask;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixBedloadDrag::init()
+{
+  dtv = update->dt;
+  dtf = 0.5 * update->dt;
+
+  if (utils::strmatch(update->integrate_style, "^respa"))
+    error->all(FLERR, "fix bedload/drag does not support run_style respa");
+
+  for (int k = 0; k < 3; k++) {
+    flow_var_index[k] = -1;
+    flow_var_atom[k] = false;
+    if (flow_style != FLOW_VARIABLE || flow_var_name[k].empty()) continue;
+    const int ivar = input->variable->find(flow_var_name[k].c_str());
+    if (ivar < 0)
+      error->all(FLERR, "fix bedload/drag: variable '{}' for keyword 'flow variable' not found",
+                 flow_var_name[k]);
+    if (input->variable->atomstyle(ivar))
+      flow_var_atom[k] = true;
+    else if (!input->variable->equalstyle(ivar))
+      error->all(FLERR,
+                 "fix bedload/drag: variable '{}' for keyword 'flow variable' must be equal- or "
+                 "atom-style",
+                 flow_var_name[k]);
+    flow_var_index[k] = ivar;
+  }
+
+  check_grains();
+}
+
+/* ----------------------------------------------------------------------
+   every grain of the group needs a positive radius and a mass above that of the
+   fluid it displaces only when the weight is on (else it would rise: allowed)
+------------------------------------------------------------------------- */
+
+void FixBedloadDrag::check_grains()
+{
+  const double *radius = atom->radius;
+  const double *rmass = atom->rmass;
+  const int *mask = atom->mask;
+  int bad = 0;
+  for (int i = 0; i < atom->nlocal; i++)
+    if ((mask[i] & groupbit) && (radius[i] <= 0.0 || rmass[i] <= 0.0)) bad = 1;
+  int bad_any = 0;
+  MPI_Allreduce(&bad, &bad_any, 1, MPI_INT, MPI_MAX, world);
+  if (bad_any)
+    error->all(FLERR,
+               "fix bedload/drag: every grain in group {} needs radius > 0 and mass > 0 "
+               "(point particles have no drag)",
+               group->names[igroup]);
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixBedloadDrag::reset_dt()
+{
+  dtv = update->dt;
+  dtf = 0.5 * update->dt;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixBedloadDrag::setup(int /*vflag*/)
+{
+  if (flow_style == FLOW_VARIABLE) evaluate_flow_variables();
+  switch (flow_style) {
+    case FLOW_NONE:
+      store_outputs<FLOW_NONE>();
+      break;
+    case FLOW_UNIFORM:
+      store_outputs<FLOW_UNIFORM>();
+      break;
+    case FLOW_LOG:
+      store_outputs<FLOW_LOG>();
+      break;
+    default:
+      store_outputs<FLOW_VARIABLE>();
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixBedloadDrag::initial_integrate(int /*vflag*/)
+{
+  if (flow_style == FLOW_VARIABLE) evaluate_flow_variables();
+  dispatch(true);
+}
+
+void FixBedloadDrag::final_integrate()
+{
+  if (flow_style == FLOW_VARIABLE) evaluate_flow_variables();
+  dispatch(false);
+}
+
+/* ----------------------------------------------------------------------
+   select the loop compiled for exactly the effects that are on
+------------------------------------------------------------------------- */
+
+#define BEDLOAD_DRAG_CALL(FLOW, DRAG, WEIGHT) \
+  (first ? first_half<FLOW, DRAG, WEIGHT>() : second_half<FLOW, DRAG, WEIGHT>())
+
+#define BEDLOAD_DRAG_WEIGHT(FLOW)                  \
+  if (drag_on && weight_on)                        \
+    BEDLOAD_DRAG_CALL(FLOW, true, true);           \
+  else if (drag_on)                                \
+    BEDLOAD_DRAG_CALL(FLOW, true, false);          \
+  else if (weight_on)                              \
+    BEDLOAD_DRAG_CALL(FLOW, false, true);          \
+  else                                             \
+    BEDLOAD_DRAG_CALL(FLOW, false, false);
+
+void FixBedloadDrag::dispatch(bool first)
+{
+  switch (flow_style) {
+    case FLOW_NONE:
+      BEDLOAD_DRAG_WEIGHT(FLOW_NONE);
+      break;
+    case FLOW_UNIFORM:
+      BEDLOAD_DRAG_WEIGHT(FLOW_UNIFORM);
+      break;
+    case FLOW_LOG:
+      BEDLOAD_DRAG_WEIGHT(FLOW_LOG);
+      break;
+    default:
+      BEDLOAD_DRAG_WEIGHT(FLOW_VARIABLE);
+  }
+}
+
+#undef BEDLOAD_DRAG_WEIGHT
+#undef BEDLOAD_DRAG_CALL
+
+/* ----------------------------------------------------------------------
+   equal-style components once per call, atom-style ones into fluid_state
+------------------------------------------------------------------------- */
+
+void FixBedloadDrag::evaluate_flow_variables()
+{
+  if (atom->nmax > nmax_state) grow_arrays(atom->nmax);
+  modify->clearstep_compute();
+  for (int k = 0; k < 3; k++) {
+    if (flow_var_index[k] < 0) {
+      flow_var_value[k] = 0.0;
+    } else if (flow_var_atom[k]) {
+      double *first = (atom->nlocal > 0) ? &fluid_state[0][k] : nullptr;
+      input->variable->compute_atom(flow_var_index[k], igroup, first, 4, 0);
+    } else {
+      flow_var_value[k] = input->variable->compute_equal(flow_var_index[k]);
+    }
+  }
+  modify->addstep_compute(update->ntimestep + 1);
+}
+
+/* ---------------------------------------------------------------------- */
+
+template <int FLOW> Vec3 FixBedloadDrag::flow_velocity(int i) const
+{
+  Vec3 flow = Vec3::Zero();
+  if (FLOW == FLOW_UNIFORM) {
+    flow = flow_uniform;
+  } else if (FLOW == FLOW_LOG) {
+    flow[streamwise_axis] = BEDLOAD::log_law_velocity(atom->x[i][vertical_axis], log_law);
+  } else if (FLOW == FLOW_VARIABLE) {
+    for (int k = 0; k < 3; k++) flow[k] = flow_var_atom[k] ? fluid_state[i][k] : flow_var_value[k];
+  }
+  return flow;
+}
+
+/* ----------------------------------------------------------------------
+   first half of the step: with the forces f(t) of the other styles and the drag
+   frozen at the start of the step, the exact solution of Eq. 1 gives the new
+   position after dt and the velocity after dt/2
+------------------------------------------------------------------------- */
+
+template <int FLOW, bool DRAG, bool WEIGHT> void FixBedloadDrag::first_half()
+{
+  double **x = atom->x;
+  double **v = atom->v;
+  double **f = atom->f;
+  const double *radius = atom->radius;
+  const double *rmass = atom->rmass;
+  const int *mask = atom->mask;
+  const int nlocal = (igroup == atom->firstgroup) ? atom->nfirst : atom->nlocal;
+
+  for (int i = 0; i < nlocal; i++) {
+    if (!(mask[i] & groupbit)) continue;
+    const double diameter = 2.0 * radius[i];
+    const double volume = BEDLOAD::sphere_volume(diameter);
+    const double inertia = rmass[i] + added_mass_coeff * rho_fluid * volume;
+    const double inv_inertia = 1.0 / inertia;
+
+    const Vec3 u0(v[i][0], v[i][1], v[i][2]);
+    Vec3 accel = Vec3(f[i][0], f[i][1], f[i][2]) * inv_inertia;
+    if (WEIGHT) accel += ((rmass[i] - rho_fluid * volume) * gravity * inv_inertia) * weight_dir;
+
+    const Vec3 flow = flow_velocity<FLOW>(i);
+    double lambda = 0.0;
+    if (DRAG)
+      lambda =
+          BEDLOAD::drag_beta((flow - u0).norm(), diameter, rho_fluid, nu_fluid, drag_law) *
+          inv_inertia;
+
+    const Vec3 dx = BEDLOAD::relaxed_displacement(u0, accel, flow, lambda, dtv);
+    const Vec3 uh = BEDLOAD::relaxed_velocity(u0, accel, flow, lambda, dtf);
+    for (int k = 0; k < 3; k++) {
+      x[i][k] += dx[k];
+      v[i][k] = uh[k];
+    }
+  }
+}
+
+/* ----------------------------------------------------------------------
+   second half: forces f(t+dt) at the new positions; the drag coefficient at the end
+   of the step comes from one predictor pass, so the two half steps form a
+   trapezoidal rule (second order) and the stiff limit relaxes to the terminal state
+------------------------------------------------------------------------- */
+
+template <int FLOW, bool DRAG, bool WEIGHT> void FixBedloadDrag::second_half()
+{
+  double **v = atom->v;
+  double **f = atom->f;
+  const double *radius = atom->radius;
+  const double *rmass = atom->rmass;
+  const int *mask = atom->mask;
+  const int nlocal = (igroup == atom->firstgroup) ? atom->nfirst : atom->nlocal;
+  if (atom->nmax > nmax_state) grow_arrays(atom->nmax);
+
+  double drag_sum[3] = {0.0, 0.0, 0.0};
+  double weight_sum[3] = {0.0, 0.0, 0.0};
+
+  for (int i = 0; i < nlocal; i++) {
+    if (!(mask[i] & groupbit)) continue;
+    const double diameter = 2.0 * radius[i];
+    const double volume = BEDLOAD::sphere_volume(diameter);
+    const double inertia = rmass[i] + added_mass_coeff * rho_fluid * volume;
+    const double inv_inertia = 1.0 / inertia;
+
+    const Vec3 uh(v[i][0], v[i][1], v[i][2]);
+    Vec3 accel = Vec3(f[i][0], f[i][1], f[i][2]) * inv_inertia;
+    if (WEIGHT) {
+      const Vec3 weight = ((rmass[i] - rho_fluid * volume) * gravity) * weight_dir;
+      accel += weight * inv_inertia;
+      for (int k = 0; k < 3; k++) weight_sum[k] += weight[k];
+    }
+
+    const Vec3 flow = flow_velocity<FLOW>(i);
+    Vec3 u1;
+    double beta = 0.0;
+    if (DRAG) {
+      beta = BEDLOAD::drag_beta((flow - uh).norm(), diameter, rho_fluid, nu_fluid, drag_law);
+      const Vec3 predicted = BEDLOAD::relaxed_velocity(uh, accel, flow, beta * inv_inertia, dtf);
+      beta = BEDLOAD::drag_beta((flow - predicted).norm(), diameter, rho_fluid, nu_fluid,
+                                drag_law);
+      u1 = BEDLOAD::relaxed_velocity(uh, accel, flow, beta * inv_inertia, dtf);
+    } else {
+      u1 = uh + dtf * accel;
+    }
+    for (int k = 0; k < 3; k++) v[i][k] = u1[k];
+
+    const Vec3 slip = flow - u1;
+    if (DRAG)
+      for (int k = 0; k < 3; k++) drag_sum[k] += beta * slip[k];
+    for (int k = 0; k < 3; k++) fluid_state[i][k] = flow[k];
+    fluid_state[i][3] = BEDLOAD::particle_reynolds(slip.norm(), diameter, nu_fluid);
+  }
+
+  for (int k = 0; k < 3; k++) {
+    force_local[k] = drag_sum[k];
+    force_local[3 + k] = weight_sum[k];
+  }
+  force_reduced = false;
+}
+
+/* ----------------------------------------------------------------------
+   outputs at the current state (run setup): fluid velocity, Re, forces
+------------------------------------------------------------------------- */
+
+template <int FLOW> void FixBedloadDrag::store_outputs()
+{
+  double **v = atom->v;
+  const double *radius = atom->radius;
+  const double *rmass = atom->rmass;
+  const int *mask = atom->mask;
+  if (atom->nmax > nmax_state) grow_arrays(atom->nmax);
+  for (double &value : force_local) value = 0.0;
+
+  for (int i = 0; i < atom->nlocal; i++) {
+    if (!(mask[i] & groupbit)) {
+      for (int k = 0; k < 4; k++) fluid_state[i][k] = 0.0;
+      continue;
+    }
+    const double diameter = 2.0 * radius[i];
+    const Vec3 flow = flow_velocity<FLOW>(i);
+    const Vec3 slip = flow - Vec3(v[i][0], v[i][1], v[i][2]);
+    if (drag_on) {
+      const Vec3 drag = BEDLOAD::drag_force(slip, diameter, rho_fluid, nu_fluid, drag_law);
+      for (int k = 0; k < 3; k++) force_local[k] += drag[k];
+    }
+    if (weight_on) {
+      const double volume = BEDLOAD::sphere_volume(diameter);
+      for (int k = 0; k < 3; k++)
+        force_local[3 + k] += (rmass[i] - rho_fluid * volume) * gravity * weight_dir[k];
+    }
+    for (int k = 0; k < 3; k++) fluid_state[i][k] = flow[k];
+    fluid_state[i][3] = BEDLOAD::particle_reynolds(slip.norm(), diameter, nu_fluid);
+  }
+  force_reduced = false;
+}
+
+/* ---------------------------------------------------------------------- */
+
+double FixBedloadDrag::compute_vector(int n)
+{
+  if (!force_reduced) {
+    MPI_Allreduce(force_local, force_total, 6, MPI_DOUBLE, MPI_SUM, world);
+    force_reduced = true;
+  }
+  return force_total[n];
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixBedloadDrag::grow_arrays(int nmax)
+{
+  memory->grow(fluid_state, nmax, 4, "bedload/drag:fluid_state");
+  array_atom = fluid_state;
+  nmax_state = nmax;
+}
+
+void FixBedloadDrag::copy_arrays(int i, int j, int /*delflag*/)
+{
+  for (int k = 0; k < 4; k++) fluid_state[j][k] = fluid_state[i][k];
+}
+
+double FixBedloadDrag::memory_usage()
+{
+  return 4.0 * nmax_state * sizeof(double);
+}
+
+/* ----------------------------------------------------------------------
+   constants the wall and pair styles need to use the same inertial mass
+------------------------------------------------------------------------- */
+
+void *FixBedloadDrag::extract(const char *name, int &dim)
+{
+  dim = 0;
+  if (strcmp(name, "added_mass_coeff") == 0) return &added_mass_coeff;
+  if (strcmp(name, "rho_fluid") == 0) return &rho_fluid;
+  if (strcmp(name, "nu_fluid") == 0) return &nu_fluid;
+  return nullptr;
+}

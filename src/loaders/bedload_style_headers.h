@@ -1,0 +1,10 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   BEDLOAD: the headers of the styles named in bedload_style_list.h
+------------------------------------------------------------------------- */
+
+#ifndef BEDLOAD_STYLE_HEADERS_H
+#define BEDLOAD_STYLE_HEADERS_H
+
+#include "fix_bedload_drag.h"
+
+#endif

@@ -1,0 +1,11 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   BEDLOAD: the one list of the package's styles. Every way of loading the
+   package (lmp_bedload, the Python module, the plugin) expands this list
+   with its own BEDLOAD_FIX; an in-tree build finds the same styles through
+   the FixStyle lines in their headers. Include bedload_style_headers.h first.
+
+   BEDLOAD_FIX(name, Class, "one-line description")
+------------------------------------------------------------------------- */
+
+BEDLOAD_FIX("bedload/drag", FixBedloadDrag,
+            "fluid drag, added mass, submerged weight and mean flow (MODEL.md Eq. 1)")
