@@ -17,6 +17,11 @@ int bedload_register(void *handle)
   return BEDLOAD::style_count();
 }
 
+int bedload_style_count()
+{
+  return BEDLOAD::style_count();
+}
+
 int bedload_lammps_version()
 {
   return BEDLOAD_LAMMPS_VERSION;

@@ -1,0 +1,66 @@
+"""Loading libbedload.so and registering its styles in a lammps.lammps() instance."""
+
+import ctypes
+import os
+from pathlib import Path
+
+_REPO = Path(__file__).resolve().parents[2]
+_library = None
+
+
+def library_path():
+    """Path of libbedload.so: $BEDLOAD_LIBRARY, else <repo>/build/libbedload.so."""
+    env = os.environ.get("BEDLOAD_LIBRARY")
+    if env:
+        return Path(env)
+    return _REPO / "build" / "libbedload.so"
+
+
+def load_library():
+    """Load libbedload.so once, with RTLD_GLOBAL, and return the ctypes handle."""
+    global _library
+    if _library is None:
+        path = library_path()
+        if not path.is_file():
+            raise OSError(f"bedload: {path} not found; build it first (./bedload.sh build)")
+        lib = ctypes.CDLL(str(path), mode=ctypes.RTLD_GLOBAL)
+        lib.bedload_register.argtypes = [ctypes.c_void_p]
+        lib.bedload_register.restype = ctypes.c_int
+        lib.bedload_clear_hook_count.restype = ctypes.c_int
+        lib.bedload_lammps_version.restype = ctypes.c_int
+        lib.bedload_style_count.restype = ctypes.c_int
+        _library = lib
+    return _library
+
+
+def register(lmp):
+    """Register every BEDLOAD style in the lammps.lammps() instance lmp.
+
+    Returns the number of styles registered. Raises RuntimeError when the
+    library was built for another LAMMPS version than the instance runs.
+    """
+    lib = load_library()
+    built_for = lib.bedload_lammps_version()
+    if lmp.version() != built_for:
+        raise RuntimeError(f"bedload: libbedload.so was built for LAMMPS {built_for}, "
+                           f"the instance is LAMMPS {lmp.version()}")
+    return lib.bedload_register(lmp.lmp)
+
+
+def lammps(*args, **kwargs):
+    """A lammps.lammps(*args, **kwargs) instance with the BEDLOAD styles registered."""
+    load_library()
+    import lammps as lammps_module
+    lmp = lammps_module.lammps(*args, **kwargs)
+    register(lmp)
+    return lmp
+
+
+def style_count():
+    """How many styles the package registers."""
+    return load_library().bedload_style_count()
+
+
+def clear_hook_count():
+    """How often the `clear` hook has re-registered the styles in this process."""
+    return load_library().bedload_clear_hook_count()

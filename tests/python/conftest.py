@@ -1,0 +1,117 @@
+"""Fixtures for the BEDLOAD pytest suite: real LAMMPS instances with the real styles.
+
+In-process tests use Debian's python3-lammps with the styles registered by bedload.lammps();
+tests that need MPI ranks, error exits or the plugin run scripts through bedload.runner.
+"""
+
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+REPO = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(REPO / "python"))
+
+import bedload  # noqa: E402  (must come before lammps: the clear hook)
+from bedload import runner  # noqa: E402
+
+# reference material, CGS (MODEL.md section 5)
+D = 0.5            # grain diameter (cm)
+SIGMA_REL = 2.60   # sigma / rho
+RHO = 1.0          # g/cm^3
+NU = 0.01          # cm^2/s
+G = 980.0          # cm/s^2
+
+
+class Scene:
+    """A LAMMPS instance holding grains in a periodic box, driven by fix bedload/drag."""
+
+    def __init__(self, fix_args, grains, diameter=D, sigma_rel=SIGMA_REL, dt=1e-3,
+                 dimension=2, box=(0.0, 50.0, 0.0, 400.0), before="", extra=""):
+        self.lmp = bedload.lammps(cmdargs=["-log", "none", "-screen", "none", "-nocite"])
+        zlo, zhi = (-0.5 * diameter, 0.5 * diameter) if dimension == 2 else (0.0, box[1])
+        commands = [
+            "units cgs", f"dimension {dimension}", "boundary p p p", "atom_style sphere",
+            "atom_modify map array",
+            f"region box block {box[0]} {box[1]} {box[2]} {box[3]} {zlo} {zhi}",
+            "create_box 1 box",
+        ]
+        for g in grains:
+            x, y = g[0], g[1]
+            z = 0.0 if dimension == 2 else 0.5 * box[1]
+            commands.append(f"create_atoms 1 single {x} {y} {z}")
+        commands += [
+            f"set type 1 diameter {diameter}",
+            f"set type 1 density {sigma_rel * RHO}",
+        ]
+        for i, g in enumerate(grains):
+            if len(g) > 2:
+                commands.append(f"set atom {i + 1} vx {g[2]} vy {g[3]}")
+        commands += [before, f"fix fluid all bedload/drag {fix_args}"]
+        if dimension == 2:
+            commands.append("fix 2d all enforce2d")
+        commands += [f"timestep {dt}", extra, "run 0 post no"]
+        self.lmp.commands_string("\n".join(commands))
+
+    def run(self, steps):
+        self.lmp.command(f"run {steps} pre no post no")
+        return self
+
+    def state(self):
+        """(x, v) as (n, 3) arrays sorted by atom id."""
+        n = self.lmp.get_natoms()
+        ids = np.array(self.lmp.numpy.extract_atom("id")[:n])
+        order = np.argsort(ids)
+        x = np.array(self.lmp.numpy.extract_atom("x")[:n])[order]
+        v = np.array(self.lmp.numpy.extract_atom("v")[:n])[order]
+        return x, v
+
+    def fix_vector(self, index):
+        return self.lmp.extract_fix("fluid", 0, 1, index)
+
+    def fix_peratom(self):
+        """fix bedload/drag per-atom array (Ux, Uy, Uz, Re), sorted by atom id."""
+        n = self.lmp.get_natoms()
+        ids = np.array(self.lmp.numpy.extract_atom("id")[:n])
+        return np.array(self.lmp.numpy.extract_fix("fluid", 1, 2)[:n])[np.argsort(ids)]
+
+    def time(self):
+        return self.lmp.get_thermo("time")
+
+    def close(self):
+        self.lmp.close()
+
+
+@pytest.fixture
+def scene():
+    """Factory: scene(fix_args, grains, ...) -> Scene; closed after the test."""
+    made = []
+
+    def make(*args, **kwargs):
+        s = Scene(*args, **kwargs)
+        made.append(s)
+        return s
+
+    yield make
+    for s in made:
+        s.close()
+
+
+def runners_available():
+    return [r for r in runner.RUNNERS if runner.available(r)]
+
+
+@pytest.fixture(params=runner.RUNNERS)
+def lammps_runner(request):
+    """Each way of running a script from a shell: lmp_bedload and plugin load."""
+    if not runner.available(request.param):
+        if request.config.getoption("--require-plugin") or request.param == "lmp_bedload":
+            pytest.fail(f"runner {request.param} is not built")
+        pytest.skip(f"runner {request.param} is not built")
+    return request.param
+
+
+def pytest_addoption(parser):
+    parser.addoption("--require-plugin", action="store_true",
+                     help="fail (not skip) when the PLUGIN LAMMPS or bedloadplugin.so is missing")

@@ -1,0 +1,220 @@
+"""fix bedload/drag driven by input scripts from a shell: bad input, MPI ranks, restart,
+`clear`, and the same results through lmp_bedload and through `plugin load`."""
+
+import numpy as np
+import pytest
+
+from bedload import runner
+from bedload.dump import read_frames
+
+HEADER = """units cgs
+dimension {dim}
+boundary p p p
+atom_style {style}
+atom_modify map array
+region box block 0 20 0 20 {zlo} {zhi}
+create_box 1 box
+create_atoms 1 single 10 10 0
+{setup}
+"""
+
+
+def script(tmp_path, body, dim=2, style="sphere", setup=None, name="in.test"):
+    if setup is None:
+        setup = "set type 1 diameter 0.5\nset type 1 density 2.6" if style == "sphere" else \
+            "mass 1 1.0"
+    zlo, zhi = (-0.25, 0.25) if dim == 2 else (0, 20)
+    path = tmp_path / name
+    path.write_text(HEADER.format(dim=dim, style=style, zlo=zlo, zhi=zhi, setup=setup) + body)
+    return path
+
+
+FIX = "fix f all bedload/drag"
+BAD_INPUT = [
+    # (id, fix arguments or whole body, expected fragment of the error message)
+    ("no-fluid", f"{FIX} weight 980 0 -1 0", "keyword 'fluid rho nu' is required"),
+    ("fluid-missing-value", f"{FIX} fluid 1.0", "keyword 'fluid' needs 2 value(s)"),
+    ("fluid-rho", f"{FIX} fluid -1 0.01", "needs density rho > 0, got -1"),
+    ("fluid-nu", f"{FIX} fluid 1 0", "needs kinematic viscosity nu > 0, got 0"),
+    ("fluid-not-a-number", f"{FIX} fluid water 0.01", "Expected floating point"),
+    ("drag-negative", f"{FIX} fluid 1 0.01 drag -0.4 24", "needs CDinf >= 0 and cRe >= 0"),
+    ("drag-zero", f"{FIX} fluid 1 0.01 drag 0 0", "not both 0"),
+    ("drag-missing", f"{FIX} fluid 1 0.01 drag 0.4", "keyword 'drag' needs 2 value(s)"),
+    ("addedmass", f"{FIX} fluid 1 0.01 addedmass -0.5", "needs CM >= 0, got -0.5"),
+    ("weight-g", f"{FIX} fluid 1 0.01 weight 0 0 -1 0", "needs gravity g > 0, got 0"),
+    ("weight-direction", f"{FIX} fluid 1 0.01 weight 980 0 0 0", "non-zero direction"),
+    ("weight-2d-z", f"{FIX} fluid 1 0.01 weight 980 0 0 -1", "must have gz = 0 in 2d"),
+    ("weight-missing", f"{FIX} fluid 1 0.01 weight 980", "keyword 'weight' needs 4 value(s)"),
+    ("flow-no-style", f"{FIX} fluid 1 0.01 flow", "needs a style"),
+    ("flow-unknown", f"{FIX} fluid 1 0.01 flow parabolic 1", "unknown flow style 'parabolic'"),
+    ("flow-uniform-2d-z", f"{FIX} fluid 1 0.01 flow uniform 1 0 1", "needs Uz = 0 in 2d"),
+    ("flow-log-missing", f"{FIX} fluid 1 0.01 flow log 9.4 0.4", "needs 4 value(s)"),
+    ("flow-log-ustar", f"{FIX} fluid 1 0.01 flow log -9.4 0.4 0.5 0", "needs ustar >= 0"),
+    ("flow-log-kappa", f"{FIX} fluid 1 0.01 flow log 9.4 0 0.5 0", "needs kappa > 0"),
+    ("flow-log-ks", f"{FIX} fluid 1 0.01 flow log 9.4 0.4 -1 0", "needs roughness ks > 0"),
+    ("flow-log-datum", f"{FIX} fluid 1 0.01 flow log 9.4 0.4 0.5 25", "below the top of the box"),
+    ("flow-variable-token", f"{FIX} fluid 1 0.01 flow variable U NULL NULL", "v_name or NULL"),
+    ("flow-variable-2d-z", f"{FIX} fluid 1 0.01 flow variable NULL NULL v_w", "NULL for Uz in 2d"),
+    ("flow-variable-missing", f"{FIX} fluid 1 0.01 flow variable v_nothere NULL NULL\nrun 1",
+     "variable 'nothere' for keyword 'flow variable' not found"),
+    ("flow-variable-style", f"variable s string abc\n{FIX} fluid 1 0.01 flow variable v_s NULL "
+     "NULL\nrun 1", "must be equal- or atom-style"),
+    ("axes-same", f"{FIX} fluid 1 0.01 axes x x", "two different axes"),
+    ("axes-2d-z", f"{FIX} fluid 1 0.01 axes x z", "must use x and y in 2d"),
+    ("unknown-keyword", f"{FIX} fluid 1 0.01 viscosity 3", "unknown keyword 'viscosity'"),
+    ("respa", f"{FIX} fluid 1 0.01\nrun_style respa 2 2\nrun 1", "does not support run_style respa"),
+]
+
+
+@pytest.mark.parametrize("case", BAD_INPUT, ids=[c[0] for c in BAD_INPUT])
+def test_bad_input_is_a_clear_error(tmp_path, lammps_runner, case):
+    _, body, fragment = case
+    proc = runner.run(lammps_runner, script(tmp_path, body + "\nrun 0\n"), check=False,
+                      timeout=60)
+    error = runner.lammps_error(proc.stdout + proc.stderr)
+    assert proc.returncode != 0
+    assert error is not None and fragment in error, proc.stdout[-2000:]
+    assert error.startswith("ERROR: fix bedload/drag") or "Expected floating" in error
+
+
+def test_atom_style_without_radius_is_an_error(tmp_path, lammps_runner):
+    proc = runner.run(lammps_runner, script(tmp_path, f"{FIX} fluid 1 0.01\n", style="atomic"),
+                      check=False, timeout=60)
+    error = runner.lammps_error(proc.stdout)
+    assert error and "requires per-atom radius and mass (atom_style sphere)" in error
+
+
+def test_point_particle_is_an_error(tmp_path, lammps_runner):
+    body = f"set type 1 diameter 0.0\n{FIX} fluid 1 0.01\nrun 0\n"
+    proc = runner.run(lammps_runner, script(tmp_path, body), check=False, timeout=60)
+    error = runner.lammps_error(proc.stdout)
+    assert error and "needs radius > 0 and mass > 0" in error
+
+
+# ---------------------------------------------------------------------------
+# A deterministic many-grain scene: grains in the log-law flow, settling through a
+# periodic box (no bed yet), written with full precision. The grains come from a data
+# file so that their ids do not depend on the number of ranks.
+SCENE = """variable nsteps index 400
+units cgs
+dimension 2
+boundary p p p
+atom_style sphere
+atom_modify map array
+comm_modify cutoff 1.0
+read_data grains.data
+fix fluid all bedload/drag fluid 1.0 0.01 addedmass 0.5 weight 980 0 -1 0 &
+    flow log 13.6 0.4 0.5 0.0
+fix 2d all enforce2d
+timestep 0.002
+thermo 100
+thermo_style custom step f_fluid[1] f_fluid[2] f_fluid[5]
+run ${nsteps}
+write_dump all custom final.dump id x y vx vy ix iy f_fluid[1] f_fluid[4] &
+    modify sort id format float %.17g
+"""
+
+
+def write_grains(path, count=300, seed=12345, box=(40.0, 20.0)):
+    """A data file of `count` grains (d = 0.5 cm, sigma = 2.6 g/cm^3) at random positions."""
+    rng = np.random.default_rng(seed)
+    xy = rng.uniform((0, 0), box, size=(count, 2))
+    vel = rng.normal(0.0, 10.0, size=(count, 2))
+    lines = ["BEDLOAD test grains", "", f"{count} atoms", "1 atom types", "",
+             f"0 {box[0]} xlo xhi", f"0 {box[1]} ylo yhi", "-0.25 0.25 zlo zhi", "", "Atoms # sphere", ""]
+    lines += [f"{i + 1} 1 0.5 2.6 {x:.17g} {y:.17g} 0" for i, (x, y) in enumerate(xy)]
+    lines += ["", "Velocities", ""]
+    lines += [f"{i + 1} {u:.17g} {v:.17g} 0 0 0 0" for i, (u, v) in enumerate(vel)]
+    path.write_text("\n".join(lines) + "\n")
+
+
+def run_scene(tmp_path, which, nprocs, name, variables=None, text=SCENE):
+    folder = tmp_path / name
+    folder.mkdir()
+    path = folder / "in.scene"
+    path.write_text(text)
+    write_grains(folder / "grains.data")
+    runner.run(which, path, nprocs=nprocs, variables=variables)
+    return read_frames(folder / "final.dump")[-1]
+
+
+def unwrapped(frame, box=(40.0, 20.0)):
+    return np.column_stack([frame["x"] + frame["ix"] * box[0], frame["y"] + frame["iy"] * box[1]])
+
+
+def test_one_and_two_ranks_give_the_same_trajectories(tmp_path):
+    one = run_scene(tmp_path, "lmp_bedload", 1, "np1")
+    two = run_scene(tmp_path, "lmp_bedload", 2, "np2")
+    assert one.data.shape == two.data.shape == (300, 9)
+    np.testing.assert_allclose(unwrapped(one), unwrapped(two), rtol=0, atol=1e-12)
+    for column in ("vx", "vy", "f_fluid[1]", "f_fluid[4]"):
+        np.testing.assert_allclose(one[column], two[column], rtol=1e-13, atol=1e-13)
+
+
+def test_plugin_and_lmp_bedload_give_the_same_results(tmp_path):
+    if not runner.available("plugin"):
+        pytest.skip("PLUGIN LAMMPS not built (scripts/build-lammps-plugin.sh)")
+    ours = run_scene(tmp_path, "lmp_bedload", 1, "lmp_bedload")
+    plugin = run_scene(tmp_path, "plugin", 1, "plugin")
+    np.testing.assert_array_equal(ours.data, plugin.data)
+
+
+RESTART = SCENE.replace("run ${nsteps}", "run 200\nwrite_restart half.restart\nrun 200")
+CONTINUED = """units cgs
+read_restart half.restart
+comm_modify cutoff 1.0
+fix fluid all bedload/drag fluid 1.0 0.01 addedmass 0.5 weight 980 0 -1 0 &
+    flow log 13.6 0.4 0.5 0.0
+fix 2d all enforce2d
+timestep 0.002
+run 200
+write_dump all custom final.dump id x y vx vy ix iy f_fluid[1] f_fluid[4] &
+    modify sort id format float %.17g
+"""
+
+
+def test_restarted_run_equals_uninterrupted_run(tmp_path):
+    whole = run_scene(tmp_path, "lmp_bedload", 1, "whole")
+    folder = tmp_path / "restart"
+    folder.mkdir()
+    (folder / "in.first").write_text(RESTART)
+    write_grains(folder / "grains.data")
+    runner.run("lmp_bedload", folder / "in.first")
+    (folder / "in.second").write_text(CONTINUED)
+    (folder / "final.dump").unlink()
+    runner.run("lmp_bedload", folder / "in.second")
+    continued = read_frames(folder / "final.dump")[-1]
+    np.testing.assert_array_equal(whole.data, continued.data)
+
+
+CLEAR = """units cgs
+atom_style sphere
+region box block 0 10 0 10 0 10
+create_box 1 box
+fix f all nve
+clear
+""" + SCENE.replace("variable nsteps index 400\n", "")
+
+
+def test_styles_survive_clear(tmp_path, lammps_runner):
+    """lmp_bedload re-registers after `clear`; with the plugin, LAMMPS unloads plugins on
+    `clear`, so the script loads it again (documented)."""
+    text = CLEAR
+    if lammps_runner == "plugin":
+        text = CLEAR.replace("clear\n", f"clear\nplugin load {runner.plugin_path()}\n")
+    frame = run_scene(tmp_path, lammps_runner, 1, "clear", variables={"nsteps": 50},
+                      text="variable nsteps index 400\n" + text)
+    assert frame.data.shape == (300, 9)
+
+
+def test_python_registration_survives_clear():
+    import bedload
+    before = bedload.clear_hook_count()
+    lmp = bedload.lammps(cmdargs=["-log", "none", "-screen", "none", "-nocite"])
+    lmp.commands_string("units cgs\natom_style sphere\nregion b block 0 1 0 1 0 1\n"
+                        "create_box 1 b\nclear\nunits cgs\natom_style sphere\n"
+                        "region b block 0 1 0 1 0 1\ncreate_box 1 b\n"
+                        "fix f all bedload/drag fluid 1.0 0.01\nrun 0 post no")
+    assert bedload.clear_hook_count() == before + 1
+    assert lmp.has_id("fix", "f")
+    lmp.close()
