@@ -4,6 +4,7 @@ In-process tests use Debian's python3-lammps with the styles registered by bedlo
 tests that need MPI ranks, error exits or the plugin run scripts through bedload.runner.
 """
 
+import os
 import sys
 from pathlib import Path
 
@@ -106,12 +107,7 @@ def runners_available():
 def lammps_runner(request):
     """Each way of running a script from a shell: lmp_bedload and plugin load."""
     if not runner.available(request.param):
-        if request.config.getoption("--require-plugin") or request.param == "lmp_bedload":
+        if os.environ.get("BEDLOAD_REQUIRE_PLUGIN") == "1" or request.param == "lmp_bedload":
             pytest.fail(f"runner {request.param} is not built")
         pytest.skip(f"runner {request.param} is not built")
     return request.param
-
-
-def pytest_addoption(parser):
-    parser.addoption("--require-plugin", action="store_true",
-                     help="fail (not skip) when the PLUGIN LAMMPS or bedloadplugin.so is missing")

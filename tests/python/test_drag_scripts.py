@@ -218,3 +218,36 @@ def test_python_registration_survives_clear():
     assert bedload.clear_hook_count() == before + 1
     assert lmp.has_id("fix", "f")
     lmp.close()
+
+
+EXAMPLE = runner.REPO / "examples" / "drag" / "in.drag"
+
+
+def example_numbers(output):
+    import re
+    lines = [line for line in output.splitlines() if line.startswith("BEDLOAD drag example")]
+    assert len(lines) == 2, output[-3000:]
+    return lines, [float(v) for v in re.findall(r"(-?\d+\.\d+(?:e[-+]\d+)?)", " ".join(lines))]
+
+
+def test_drag_example_through_both_runners(lammps_runner):
+    proc = runner.run(lammps_runner, EXAMPLE)
+    lines, numbers = example_numbers(proc.stdout)
+    settled, root, rel_error, _height, u1, U1, u4, U4 = numbers
+    assert abs(settled - root) / root < 1e-3 and rel_error < 1e-3
+    assert abs(u1 - U1) / U1 < 1e-3 and abs(u4 - U4) / U4 < 1e-3
+    if lammps_runner == "plugin":
+        reference, _ = example_numbers(runner.run("lmp_bedload", EXAMPLE).stdout)
+        assert lines == reference
+
+
+def test_drag_example_from_python(monkeypatch):
+    import bedload
+    monkeypatch.chdir(EXAMPLE.parent)
+    lmp = bedload.lammps(cmdargs=["-log", "none", "-screen", "none", "-nocite"])
+    lmp.file(str(EXAMPLE))
+    assert lmp.get_natoms() == 4
+    u1 = lmp.extract_variable("u1")
+    U1 = lmp.extract_variable("U1")
+    assert abs(u1 - U1) / U1 < 1e-3
+    lmp.close()
