@@ -96,7 +96,8 @@ inline double log_law_velocity(double height, const LogLaw &law)
 // because both forms cancel there (error of the truncated series < 1e-16).
 inline double phi1(double z)
 {
-  if (z < 1.0e-2) return 1.0 + z * (-0.5 + z * (1.0 / 6 + z * (-1.0 / 24 + z * (1.0 / 120 - z / 720))));
+  if (z < 1.0e-2)
+    return 1.0 + z * (-0.5 + z * (1.0 / 6 + z * (-1.0 / 24 + z * (1.0 / 120 - z / 720))));
   return -std::expm1(-z) / z;
 }
 
@@ -108,15 +109,15 @@ inline double phi2(double z)
 }
 
 // Velocity after time h: u(h) = u0 + h phi1(lambda h) (a + lambda (U - u0)).
-inline Vec3 relaxed_velocity(const Vec3 &u0, const Vec3 &accel, const Vec3 &flow,
-                             double lambda, double h)
+inline Vec3 relaxed_velocity(const Vec3 &u0, const Vec3 &accel, const Vec3 &flow, double lambda,
+                             double h)
 {
   return u0 + (h * phi1(lambda * h)) * (accel + lambda * (flow - u0));
 }
 
 // Displacement over time h: x(h) - x0 = u0 h + h^2 phi2(lambda h) (a + lambda (U - u0)).
-inline Vec3 relaxed_displacement(const Vec3 &u0, const Vec3 &accel, const Vec3 &flow,
-                                 double lambda, double h)
+inline Vec3 relaxed_displacement(const Vec3 &u0, const Vec3 &accel, const Vec3 &flow, double lambda,
+                                 double h)
 {
   return u0 * h + (h * h * phi2(lambda * h)) * (accel + lambda * (flow - u0));
 }

@@ -51,10 +51,11 @@ int axis_index(const char *name)
 FixBedloadDrag::FixBedloadDrag(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), rho_fluid(-1.0), nu_fluid(-1.0), drag_on(true), added_mass_coeff(0.5),
     weight_on(false), gravity(0.0), weight_dir(0.0, -1.0, 0.0), flow_style(FLOW_NONE),
-    streamwise_axis(0), vertical_axis(1), flow_uniform(Vec3::Zero()), flow_var_index{-1, -1, -1},
-    flow_var_atom{false, false, false}, flow_var_value(Vec3::Zero()), dtv(0.0), dtf(0.0),
-    fluid_state(nullptr), nmax_state(0), force_local{0, 0, 0, 0, 0, 0},
-    force_total{0, 0, 0, 0, 0, 0}, force_reduced(false)
+    streamwise_axis(0), vertical_axis(1),
+    flow_uniform(Vec3::Zero()), flow_var_index{-1, -1, -1}, flow_var_atom{false, false, false},
+    flow_var_value(Vec3::Zero()), dtv(0.0), dtf(0.0), fluid_state(nullptr),
+    nmax_state(0), force_local{0, 0, 0, 0, 0, 0}, force_total{0, 0, 0, 0, 0, 0},
+    force_reduced(false)
 {
   if (lmp->citeme) lmp->citeme->add(cite_bedload);
 
@@ -106,7 +107,9 @@ void FixBedloadDrag::parse_args(int narg, char **arg)
       error->all(FLERR, "fix bedload/drag: keyword '{}' needs {} value(s): {}", keyword, count,
                  names);
   };
-  auto number = [&](int i) { return utils::numeric(FLERR, arg[i], false, lmp); };
+  auto number = [&](int i) {
+    return utils::numeric(FLERR, arg[i], false, lmp);
+  };
 
   while (iarg < narg) {
     const char *keyword = arg[iarg];
@@ -170,8 +173,9 @@ void FixBedloadDrag::parse_args(int narg, char **arg)
       iarg += 5;
     } else if (strcmp(keyword, "flow") == 0) {
       if (iarg + 1 >= narg)
-        error->all(FLERR, "fix bedload/drag: keyword 'flow' needs a style: none, uniform, log or "
-                          "variable");
+        error->all(FLERR,
+                   "fix bedload/drag: keyword 'flow' needs a style: none, uniform, log or "
+                   "variable");
       const char *style = arg[iarg + 1];
       if (strcmp(style, "none") == 0) {
         flow_style = FLOW_NONE;
@@ -250,8 +254,7 @@ void FixBedloadDrag::parse_args(int narg, char **arg)
     }
   }
 
-  if (!have_fluid)
-    error->all(FLERR, "fix bedload/drag: keyword 'fluid rho nu' is required");
+  if (!have_fluid) error->all(FLERR, "fix bedload/drag: keyword 'fluid rho nu' is required");
 
   if (flow_style == FLOW_LOG) {
     const double top = domain->boxhi[vertical_axis];
@@ -375,14 +378,14 @@ void FixBedloadDrag::final_integrate()
 #define BEDLOAD_DRAG_CALL(FLOW, DRAG, WEIGHT) \
   (first ? first_half<FLOW, DRAG, WEIGHT>() : second_half<FLOW, DRAG, WEIGHT>())
 
-#define BEDLOAD_DRAG_WEIGHT(FLOW)                  \
-  if (drag_on && weight_on)                        \
-    BEDLOAD_DRAG_CALL(FLOW, true, true);           \
-  else if (drag_on)                                \
-    BEDLOAD_DRAG_CALL(FLOW, true, false);          \
-  else if (weight_on)                              \
-    BEDLOAD_DRAG_CALL(FLOW, false, true);          \
-  else                                             \
+#define BEDLOAD_DRAG_WEIGHT(FLOW)         \
+  if (drag_on && weight_on)               \
+    BEDLOAD_DRAG_CALL(FLOW, true, true);  \
+  else if (drag_on)                       \
+    BEDLOAD_DRAG_CALL(FLOW, true, false); \
+  else if (weight_on)                     \
+    BEDLOAD_DRAG_CALL(FLOW, false, true); \
+  else                                    \
     BEDLOAD_DRAG_CALL(FLOW, false, false);
 
 void FixBedloadDrag::dispatch(bool first)
@@ -471,8 +474,7 @@ template <int FLOW, bool DRAG, bool WEIGHT> void FixBedloadDrag::first_half()
     const Vec3 flow = flow_velocity<FLOW>(i);
     double lambda = 0.0;
     if (DRAG)
-      lambda =
-          BEDLOAD::drag_beta((flow - u0).norm(), diameter, rho_fluid, nu_fluid, drag_law) *
+      lambda = BEDLOAD::drag_beta((flow - u0).norm(), diameter, rho_fluid, nu_fluid, drag_law) *
           inv_inertia;
 
     const Vec3 dx = BEDLOAD::relaxed_displacement(u0, accel, flow, lambda, dtv);
@@ -524,8 +526,7 @@ template <int FLOW, bool DRAG, bool WEIGHT> void FixBedloadDrag::second_half()
     if (DRAG) {
       beta = BEDLOAD::drag_beta((flow - uh).norm(), diameter, rho_fluid, nu_fluid, drag_law);
       const Vec3 predicted = BEDLOAD::relaxed_velocity(uh, accel, flow, beta * inv_inertia, dtf);
-      beta = BEDLOAD::drag_beta((flow - predicted).norm(), diameter, rho_fluid, nu_fluid,
-                                drag_law);
+      beta = BEDLOAD::drag_beta((flow - predicted).norm(), diameter, rho_fluid, nu_fluid, drag_law);
       u1 = BEDLOAD::relaxed_velocity(uh, accel, flow, beta * inv_inertia, dtf);
     } else {
       u1 = uh + dtf * accel;

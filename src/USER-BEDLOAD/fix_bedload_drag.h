@@ -65,7 +65,7 @@ class FixBedloadDrag : public Fix {
   BEDLOAD::LogLaw log_law;
   std::string flow_var_name[3];
   int flow_var_index[3];
-  bool flow_var_atom[3];    // atom-style component (else equal-style or zero)
+  bool flow_var_atom[3];           // atom-style component (else equal-style or zero)
   BEDLOAD::Vec3 flow_var_value;    // equal-style components, evaluated once per use
 
   double dtv, dtf;

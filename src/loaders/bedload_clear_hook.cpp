@@ -10,8 +10,8 @@
    styles again.
 ------------------------------------------------------------------------- */
 
-#include "bedload_register.h"
 #include "bedload_compat.h"
+#include "bedload_register.h"
 
 #include "error.h"
 #include "input.h"

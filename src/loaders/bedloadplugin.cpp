@@ -30,7 +30,7 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   plugin.style = "fix";                             \
   plugin.name = style_name;                         \
   plugin.info = description;                        \
-  plugin.creator.v2 = &fix_creator<Class>;    \
+  plugin.creator.v2 = &fix_creator<Class>;          \
   (*register_plugin)(&plugin, lmp);
 #include "bedload_style_list.h"
 #undef BEDLOAD_FIX

@@ -57,8 +57,7 @@ TEST(DragLaw, BetaTimesSlipEqualsHalfRhoACdSlipSquared)
     const double re = BEDLOAD::particle_reynolds(speed, kD, kNu);
     const double cd = BEDLOAD::drag_coefficient_cd(re, law);
     const double expected = 0.5 * kRho * M_PI / 4 * kD * kD * cd * speed * speed;
-    EXPECT_NEAR(BEDLOAD::drag_beta(speed, kD, kRho, kNu, law) * speed, expected,
-                1e-12 * expected);
+    EXPECT_NEAR(BEDLOAD::drag_beta(speed, kD, kRho, kNu, law) * speed, expected, 1e-12 * expected);
   }
 }
 
@@ -166,8 +165,8 @@ TEST(ExponentialIntegrator, NoDragIsConstantAccelerationMotion)
   const double h = 0.01;
   EXPECT_LT((BEDLOAD::relaxed_velocity(u0, accel, flow, 0.0, h) - (u0 + accel * h)).norm(),
             kRoundoff);
-  EXPECT_LT((BEDLOAD::relaxed_displacement(u0, accel, flow, 0.0, h) -
-             (u0 * h + 0.5 * accel * h * h))
-                .norm(),
-            kRoundoff);
+  EXPECT_LT(
+      (BEDLOAD::relaxed_displacement(u0, accel, flow, 0.0, h) - (u0 * h + 0.5 * accel * h * h))
+          .norm(),
+      kRoundoff);
 }
