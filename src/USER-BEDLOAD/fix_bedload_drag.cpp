@@ -445,6 +445,28 @@ template <int FLOW> Vec3 FixBedloadDrag::flow_velocity(int i) const
 }
 
 /* ----------------------------------------------------------------------
+   per-grain terms of Eq. 1: 1/(m + C_M rho V), the submerged weight (m - rho V) g,
+   and the acceleration from every force but drag (other styles' f plus weight)
+------------------------------------------------------------------------- */
+
+template <bool WEIGHT> FixBedloadDrag::GrainTerms FixBedloadDrag::grain_terms(int i) const
+{
+  GrainTerms grain;
+  grain.diameter = 2.0 * atom->radius[i];
+  grain.inv_inertia = 1.0 / inertial_mass(atom->rmass[i], atom->radius[i]);
+  const double *force = atom->f[i];
+  grain.accel = Vec3(force[0], force[1], force[2]) * grain.inv_inertia;
+  if (WEIGHT) {
+    const double volume = BEDLOAD::sphere_volume(grain.diameter);
+    grain.weight = ((atom->rmass[i] - rho_fluid * volume) * gravity) * weight_dir;
+    grain.accel += grain.weight * grain.inv_inertia;
+  } else {
+    grain.weight.setZero();
+  }
+  return grain;
+}
+
+/* ----------------------------------------------------------------------
    first half of the step: with the forces f(t) of the other styles and the drag
    frozen at the start of the step, the exact solution of Eq. 1 gives the new
    position after dt and the velocity after dt/2
@@ -454,23 +476,16 @@ template <int FLOW, bool DRAG, bool WEIGHT> void FixBedloadDrag::first_half()
 {
   double **x = atom->x;
   double **v = atom->v;
-  double **f = atom->f;
-  const double *radius = atom->radius;
-  const double *rmass = atom->rmass;
   const int *mask = atom->mask;
   const int nlocal = (igroup == atom->firstgroup) ? atom->nfirst : atom->nlocal;
 
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
-    const double diameter = 2.0 * radius[i];
-    const double volume = BEDLOAD::sphere_volume(diameter);
-    const double inertia = rmass[i] + added_mass_coeff * rho_fluid * volume;
-    const double inv_inertia = 1.0 / inertia;
+    const GrainTerms grain = grain_terms<WEIGHT>(i);
+    const double diameter = grain.diameter, inv_inertia = grain.inv_inertia;
+    const Vec3 &accel = grain.accel;
 
     const Vec3 u0(v[i][0], v[i][1], v[i][2]);
-    Vec3 accel = Vec3(f[i][0], f[i][1], f[i][2]) * inv_inertia;
-    if (WEIGHT) accel += ((rmass[i] - rho_fluid * volume) * gravity * inv_inertia) * weight_dir;
-
     const Vec3 flow = flow_velocity<FLOW>(i);
     double lambda = 0.0;
     if (DRAG)
@@ -495,9 +510,6 @@ template <int FLOW, bool DRAG, bool WEIGHT> void FixBedloadDrag::first_half()
 template <int FLOW, bool DRAG, bool WEIGHT> void FixBedloadDrag::second_half()
 {
   double **v = atom->v;
-  double **f = atom->f;
-  const double *radius = atom->radius;
-  const double *rmass = atom->rmass;
   const int *mask = atom->mask;
   const int nlocal = (igroup == atom->firstgroup) ? atom->nfirst : atom->nlocal;
   if (atom->nmax > nmax_state) grow_arrays(atom->nmax);
@@ -507,18 +519,13 @@ template <int FLOW, bool DRAG, bool WEIGHT> void FixBedloadDrag::second_half()
 
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
-    const double diameter = 2.0 * radius[i];
-    const double volume = BEDLOAD::sphere_volume(diameter);
-    const double inertia = rmass[i] + added_mass_coeff * rho_fluid * volume;
-    const double inv_inertia = 1.0 / inertia;
+    const GrainTerms grain = grain_terms<WEIGHT>(i);
+    const double diameter = grain.diameter, inv_inertia = grain.inv_inertia;
+    const Vec3 &accel = grain.accel;
+    if (WEIGHT)
+      for (int k = 0; k < 3; k++) weight_sum[k] += grain.weight[k];
 
     const Vec3 uh(v[i][0], v[i][1], v[i][2]);
-    Vec3 accel = Vec3(f[i][0], f[i][1], f[i][2]) * inv_inertia;
-    if (WEIGHT) {
-      const Vec3 weight = ((rmass[i] - rho_fluid * volume) * gravity) * weight_dir;
-      accel += weight * inv_inertia;
-      for (int k = 0; k < 3; k++) weight_sum[k] += weight[k];
-    }
 
     const Vec3 flow = flow_velocity<FLOW>(i);
     Vec3 u1;
@@ -555,7 +562,6 @@ template <int FLOW> void FixBedloadDrag::store_outputs()
 {
   double **v = atom->v;
   const double *radius = atom->radius;
-  const double *rmass = atom->rmass;
   const int *mask = atom->mask;
   if (atom->nmax > nmax_state) grow_arrays(atom->nmax);
   for (double &value : force_local) value = 0.0;
@@ -573,9 +579,8 @@ template <int FLOW> void FixBedloadDrag::store_outputs()
       for (int k = 0; k < 3; k++) force_local[k] += drag[k];
     }
     if (weight_on) {
-      const double volume = BEDLOAD::sphere_volume(diameter);
-      for (int k = 0; k < 3; k++)
-        force_local[3 + k] += (rmass[i] - rho_fluid * volume) * gravity * weight_dir[k];
+      const Vec3 weight = grain_terms<true>(i).weight;
+      for (int k = 0; k < 3; k++) force_local[3 + k] += weight[k];
     }
     for (int k = 0; k < 3; k++) fluid_state[i][k] = flow[k];
     fluid_state[i][3] = BEDLOAD::particle_reynolds(slip.norm(), diameter, nu_fluid);

@@ -78,7 +78,15 @@ class FixBedloadDrag : public Fix {
   double force_local[6], force_total[6];
   bool force_reduced;
 
+  struct GrainTerms {
+    double diameter;         // length
+    double inv_inertia;      // 1 / (m + C_M rho V), 1/mass
+    BEDLOAD::Vec3 weight;    // submerged weight (force)
+    BEDLOAD::Vec3 accel;     // acceleration from every force but drag
+  };
+
   void parse_args(int narg, char **arg);
+  template <bool WEIGHT> GrainTerms grain_terms(int i) const;
   void check_grains();
   void evaluate_flow_variables();
   template <int FLOW> BEDLOAD::Vec3 flow_velocity(int i) const;
