@@ -5,7 +5,8 @@
 #
 #   ./bedload.sh run     the main job (for now: the drag example, with its result)
 #   ./bedload.sh test    the whole test suite: C++ unit tests (CTest) and pytest, through
-#                        lmp_bedload and through `plugin load` (builds LAMMPS with PLUGIN)
+#                        lmp_bedload, `plugin load` (builds LAMMPS with PLUGIN) and an
+#                        in-tree LAMMPS build
 #   ./bedload.sh build   dependencies and build only
 set -euo pipefail
 repo=$(cd "$(dirname "$0")" && pwd)
@@ -33,12 +34,14 @@ run_tests() {
   build_package
   echo "== building LAMMPS with the PLUGIN package (first time: about 4 minutes)"
   "$repo/scripts/build-lammps-plugin.sh" >/dev/null
+  echo "== building LAMMPS with the BEDLOAD styles in-tree (first time: about 4 minutes)"
+  "$repo/scripts/build-lammps-intree.sh" >/dev/null
   echo "== C++ unit tests (CTest)"
   (cd "$build" && ctest --output-on-failure)
-  echo "== pytest (Debian's python3-pytest), lmp_bedload and plugin load"
+  echo "== pytest (Debian's python3-pytest): lmp_bedload, plugin load, in-tree"
   cd "$repo"
   set +e
-  BEDLOAD_REQUIRE_PLUGIN=1 "$python" -m pytest "$@"
+  BEDLOAD_REQUIRE_ALL_BUILDS=1 "$python" -m pytest "$@"
   status=$?
   set -e
   if [ $status -eq 5 ]; then

@@ -2,9 +2,10 @@
 
 - ``lmp_bedload``: the pre-registering program linked to Debian's liblammps;
 - ``plugin``: a LAMMPS built with the PLUGIN package, with ``plugin load bedloadplugin.so``
-  put in front of the script.
+  put in front of the script;
+- ``intree``: a LAMMPS built with the style sources copied into its src/ folder.
 
-Used by the test harness and the examples; both ways take the same scripts.
+Used by the test harness and the examples; all take the same scripts.
 """
 
 import os
@@ -14,7 +15,7 @@ from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[2]
 BUILD = Path(os.environ.get("BEDLOAD_BUILD", REPO / "build"))
-RUNNERS = ("lmp_bedload", "plugin")
+RUNNERS = ("lmp_bedload", "plugin", "intree")
 
 
 def lmp_bedload_path():
@@ -31,11 +32,19 @@ def plugin_lmp_path():
                                REPO / "third_party" / "lammps-plugin-build" / "lmp"))
 
 
+def intree_lmp_path():
+    """The LAMMPS with the styles in-tree built by scripts/build-lammps-intree.sh."""
+    return Path(os.environ.get("BEDLOAD_INTREE_LMP",
+                               REPO / "third_party" / "lammps-intree-build" / "lmp"))
+
+
 def available(runner):
     if runner == "lmp_bedload":
         return lmp_bedload_path().is_file()
     if runner == "plugin":
         return plugin_lmp_path().is_file() and plugin_path().is_file()
+    if runner == "intree":
+        return intree_lmp_path().is_file()
     raise ValueError(f"unknown runner {runner!r}; valid: {RUNNERS}")
 
 
@@ -63,6 +72,8 @@ def command(runner, script, nprocs=1, variables=None, extra_args=()):
         exe = plugin_lmp_path()
         infile = script.with_name(f".plugin.{script.name}")
         infile.write_text(f"plugin load {plugin_path()}\ninclude {script.name}\n")
+    elif runner == "intree":
+        exe, infile = intree_lmp_path(), script
     else:
         raise ValueError(f"unknown runner {runner!r}; valid: {RUNNERS}")
     args = [str(exe), "-in", infile.name]

@@ -628,5 +628,6 @@ void *FixBedloadDrag::extract(const char *name, int &dim)
   if (strcmp(name, "added_mass_coeff") == 0) return &added_mass_coeff;
   if (strcmp(name, "rho_fluid") == 0) return &rho_fluid;
   if (strcmp(name, "nu_fluid") == 0) return &nu_fluid;
+  if (strcmp(name, "gravity") == 0) return weight_on ? &gravity : nullptr;
   return nullptr;
 }

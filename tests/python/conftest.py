@@ -105,9 +105,9 @@ def runners_available():
 
 @pytest.fixture(params=runner.RUNNERS)
 def lammps_runner(request):
-    """Each way of running a script from a shell: lmp_bedload and plugin load."""
+    """Each way of running a script from a shell: lmp_bedload, plugin load, in-tree build."""
     if not runner.available(request.param):
-        if os.environ.get("BEDLOAD_REQUIRE_PLUGIN") == "1" or request.param == "lmp_bedload":
+        if os.environ.get("BEDLOAD_REQUIRE_ALL_BUILDS") == "1" or request.param == "lmp_bedload":
             pytest.fail(f"runner {request.param} is not built")
         pytest.skip(f"runner {request.param} is not built")
     return request.param

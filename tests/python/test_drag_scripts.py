@@ -1,6 +1,8 @@
 """fix bedload/drag driven by input scripts from a shell: bad input, MPI ranks, restart,
 `clear`, and the same results through lmp_bedload and through `plugin load`."""
 
+import os
+
 import numpy as np
 import pytest
 
@@ -151,12 +153,15 @@ def test_one_and_two_ranks_give_the_same_trajectories(tmp_path):
         np.testing.assert_allclose(one[column], two[column], rtol=1e-13, atol=1e-13)
 
 
-def test_plugin_and_lmp_bedload_give_the_same_results(tmp_path):
-    if not runner.available("plugin"):
-        pytest.skip("PLUGIN LAMMPS not built (scripts/build-lammps-plugin.sh)")
+@pytest.mark.parametrize("other", ["plugin", "intree"])
+def test_every_build_gives_the_same_results_as_lmp_bedload(tmp_path, other):
+    if not runner.available(other):
+        if os.environ.get("BEDLOAD_REQUIRE_ALL_BUILDS") == "1":
+            pytest.fail(f"runner {other} is not built")
+        pytest.skip(f"runner {other} is not built (scripts/build-lammps-{other}.sh)")
     ours = run_scene(tmp_path, "lmp_bedload", 1, "lmp_bedload")
-    plugin = run_scene(tmp_path, "plugin", 1, "plugin")
-    np.testing.assert_array_equal(ours.data, plugin.data)
+    theirs = run_scene(tmp_path, other, 1, other)
+    np.testing.assert_array_equal(ours.data, theirs.data)
 
 
 RESTART = SCENE.replace("run ${nsteps}", "run 200\nwrite_restart half.restart\nrun 200")
@@ -236,7 +241,7 @@ def test_drag_example_through_both_runners(lammps_runner):
     settled, root, rel_error, _height, u1, U1, u4, U4 = numbers
     assert abs(settled - root) / root < 1e-3 and rel_error < 1e-3
     assert abs(u1 - U1) / U1 < 1e-3 and abs(u4 - U4) / U4 < 1e-3
-    if lammps_runner == "plugin":
+    if lammps_runner != "lmp_bedload":
         reference, _ = example_numbers(runner.run("lmp_bedload", EXAMPLE).stdout)
         assert lines == reference
 
