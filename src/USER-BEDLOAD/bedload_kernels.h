@@ -122,6 +122,61 @@ inline Vec3 relaxed_displacement(const Vec3 &u0, const Vec3 &accel, const Vec3 &
   return u0 * h + (h * h * phi2(lambda * h)) * (accel + lambda * (flow - u0));
 }
 
+// ---------------------------------------------------------------------
+// Rebound at the bed (MODEL.md Eq. 3): e keeps the tangential part, f reverses and
+// reduces the normal one. n is the unit contact normal, from the bed grain's centre to
+// the moving grain's centre (or the plane's upward normal).
+// ---------------------------------------------------------------------
+
+inline Vec3 rebound(const Vec3 &v, const Vec3 &n, double e, double f)
+{
+  const double vn = v.dot(n);
+  return e * (v - vn * n) - f * vn * n;
+}
+
+// The paper's matrix Xi_0 of Eq. 3 for a 2D contact whose rebound plane is inclined at
+// alpha to the horizontal (n = (-sin alpha, cos alpha)); used to check rebound().
+inline Eigen::Matrix2d rebound_matrix(double alpha, double e, double f)
+{
+  const double c = std::cos(alpha), s = std::sin(alpha);
+  Eigen::Matrix2d xi;
+  xi << e * c * c - f * s * s, (e + f) * c * s, (e + f) * c * s, e * s * s - f * c * c;
+  return xi;
+}
+
+// ---------------------------------------------------------------------
+// Swept contact: the first moment along the chord x0 -> x1 (fraction tau in [0, 1]) at
+// which a moving sphere's centre is exactly `reach` (the sum of radii) from `centre`,
+// while approaching. Linear interpolation between the step's end points, as in MODEL.md
+// section 3. Returns tau, 0 for a sphere that starts inside and moves deeper, and a
+// negative value for no contact.
+// ---------------------------------------------------------------------
+
+inline double swept_sphere_contact(const Vec3 &x0, const Vec3 &x1, const Vec3 &centre, double reach)
+{
+  const Vec3 path = x1 - x0;
+  const Vec3 offset = x0 - centre;
+  const double b = offset.dot(path);
+  if (b >= 0.0) return -1.0;    // not approaching
+  const double gap = offset.squaredNorm() - reach * reach;
+  if (gap <= 0.0) return 0.0;    // inside (or touching) at the start and moving deeper
+  const double a = path.squaredNorm();
+  const double disc = b * b - a * gap;
+  if (disc < 0.0) return -1.0;                        // passes by
+  const double tau = gap / (-b + std::sqrt(disc));    // smaller root, without cancellation
+  return tau <= 1.0 ? tau : -1.0;
+}
+
+// The same against a plane: the first tau at which `height` (the centre height minus
+// the grain radius) reaches `surface` while descending.
+inline double swept_plane_contact(double height0, double height1, double surface)
+{
+  if (height1 >= height0) return -1.0;    // not descending
+  if (height0 <= surface) return 0.0;
+  if (height1 > surface) return -1.0;
+  return (height0 - surface) / (height0 - height1);
+}
+
 }    // namespace BEDLOAD
 
 #endif
