@@ -17,6 +17,7 @@
 
 #include "bedload_kernels.h"
 
+#include <Eigen/Geometry>    // cross product
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -38,6 +39,44 @@ struct BedSurface {
   double height;    // centre height of a grain resting on the bed at this x
   Vec3 normal;      // unit outward normal of the bed there
 };
+
+// A grain placed on the bed: its position and the normals of what it touches there
+// (two at most: a pocket between two bed grains).
+struct BedTouch {
+  Vec3 position = Vec3::Zero();
+  Vec3 normals[2] = {Vec3::Zero(), Vec3::Zero()};
+  int count = 0;
+};
+
+// The velocity nearest to v that does not move into the bed at a touch: v itself, v without
+// its component along one normal, or (both normals holding the grain, as in a pocket) the
+// part of v along the line the two contacts leave free, which is none in 2D.
+inline Vec3 without_inward_velocity(const Vec3 &v, const BedTouch &touch)
+{
+  const double tolerance = 1e-12 * v.norm();
+  auto allowed = [&](const Vec3 &u) {
+    for (int k = 0; k < touch.count; k++)
+      if (u.dot(touch.normals[k]) < -tolerance) return false;
+    return true;
+  };
+  if (allowed(v)) return v;
+  bool found = false;
+  Vec3 best = Vec3::Zero();
+  for (int k = 0; k < touch.count; k++) {
+    const double vn = v.dot(touch.normals[k]);
+    if (vn >= 0.0) continue;
+    const Vec3 u = v - vn * touch.normals[k];
+    if (allowed(u) && (!found || (u - v).squaredNorm() < (best - v).squaredNorm())) {
+      best = u;
+      found = true;
+    }
+  }
+  if (found || touch.count < 2) return best;
+  const Vec3 axis = touch.normals[0].cross(touch.normals[1]);
+  if (axis.norm() < 1e-12) return Vec3::Zero();
+  const Vec3 line = axis.normalized();
+  return v.dot(line) * line;
+}
 
 class BedPlane {
  public:
@@ -61,6 +100,21 @@ class BedPlane {
   {
     return Vec3(at[0], surface_ + radius, at[2]);
   }
+
+  // a grain at p moved out of the bed (if it is in it), with what it touches; count 0:
+  // the grain is clear of the bed
+  BedTouch settle(const Vec3 &p, double radius) const
+  {
+    BedTouch touch;
+    touch.position = p;
+    if (p[1] - radius > surface_ + kTouchTolerance * radius) return touch;
+    touch.position[1] = std::max(p[1], surface_ + radius);
+    touch.normals[0] = Vec3(0.0, 1.0, 0.0);
+    touch.count = 1;
+    return touch;
+  }
+
+  static constexpr double kTouchTolerance = 1e-9;    // relative to the contact distance
 
  private:
   double surface_;
@@ -119,6 +173,53 @@ class BedRow {
     return contact.centre + (radius + bed_radius_) * contact.normal;
   }
 
+  // A grain at p moved out of the bed: a small overlap radially out of the bed grain it is
+  // deepest in, into the pocket (the upper intersection of the two circles) when that
+  // leaves it inside a neighbour; deep overlaps and grains below the bed vertically onto the
+  // envelope. Returns the position and the normals of the bed grains touched there (count
+  // 0: clear of the bed).
+  BedTouch settle(const Vec3 &p, double radius) const
+  {
+    const double reach = radius + bed_radius_;
+    const double tolerance = kTouchTolerance * reach;
+    auto deepest_in = [&](const Vec3 &q, const Vec3 *skip, Vec3 &centre_in) {
+      double deepest = tolerance;
+      for_nearby(q[0], reach, [&](const Vec3 &c) {
+        const double depth = reach - (q - c).norm();
+        if (depth > deepest && !(skip && c == *skip)) {
+          deepest = depth;
+          centre_in = c;
+        }
+      });
+      return deepest > tolerance;
+    };
+    Vec3 q = p, first = Vec3::Zero(), second = Vec3::Zero();
+    if (deepest_in(q, nullptr, first)) {
+      const Vec3 out = q - first;
+      const double distance = out.norm();
+      q = distance > 0.0 ? Vec3(first + reach * out / distance) : Vec3(first + Vec3(0, reach, 0));
+      if (deepest_in(q, &first, second)) {
+        // in the pocket between two bed grains: where both circles meet, on the upper side
+        const Vec3 chord = second - first;
+        const double half = 0.5 * chord.norm();
+        const Vec3 up = Vec3(-chord[1], chord[0], 0.0).normalized() * (chord[0] >= 0 ? 1 : -1);
+        q = 0.5 * (first + second) + std::sqrt(std::max(0.0, reach * reach - half * half)) * up;
+      }
+    }
+    const BedSurface envelope = surface(q[0], radius);
+    if (q[1] < envelope.height - tolerance) q[1] = envelope.height;    // deep, or below the bed
+    BedTouch touch;
+    touch.position = q;
+    for_nearby(q[0], reach, [&](const Vec3 &c) {
+      const Vec3 out = q - c;
+      if (touch.count < 2 && out.norm() <= reach + tolerance)
+        touch.normals[touch.count++] = out.normalized();
+    });
+    return touch;
+  }
+
+  static constexpr double kTouchTolerance = 1e-9;    // relative to the contact distance
+
   // the upper envelope of the circles of radius r + r_b around the bed grains
   BedSurface surface(double x, double radius) const
   {
@@ -137,6 +238,13 @@ class BedRow {
   }
 
  private:
+  template <class Visit> void for_nearby(double x, double reach, Visit visit) const
+  {
+    const long kmin = static_cast<long>(std::floor((x - reach - origin_) / spacing_));
+    const long kmax = static_cast<long>(std::ceil((x + reach - origin_) / spacing_));
+    for (long k = kmin; k <= kmax; k++) visit(centre(k));
+  }
+
   double origin_ = 0.0, spacing_ = 1.0, plane_ = 0.0, bed_radius_ = 0.5;
   std::vector<double> heights_{0.0};
 };

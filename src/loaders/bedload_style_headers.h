@@ -6,5 +6,6 @@
 #define BEDLOAD_STYLE_HEADERS_H
 
 #include "fix_bedload_drag.h"
+#include "fix_bedload_wall.h"
 
 #endif

@@ -9,3 +9,6 @@
 
 BEDLOAD_FIX("bedload/drag", FixBedloadDrag,
             "fluid drag, added mass, submerged weight and mean flow (MODEL.md Eq. 1)")
+BEDLOAD_FIX("bedload/wall", FixBedloadWall,
+            "rough bed of fixed grains with the rebound matrix of Eq. 3, rest/rolling, hop "
+            "statistics (MODEL.md section 2)")

@@ -1,0 +1,908 @@
+/* ----------------------------------------------------------------------
+   BEDLOAD: Lagrangian bed-load sediment transport for LAMMPS.
+   fix bedload/wall: rough bed, swept contacts, rebound (MODEL.md Eq. 3),
+   rest and rolling, bed-contact and hop statistics.
+------------------------------------------------------------------------- */
+
+#include "fix_bedload_wall.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "domain.h"
+#include "error.h"
+#include "memory.h"
+#include "modify.h"
+#include "update.h"
+#include "utils.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+using BEDLOAD::Vec3;
+
+namespace {
+constexpr int kEventFields = 13;    // kind, step, time, id, then 9 values (see doc)
+constexpr double kRadToDeg = 180.0 / BEDLOAD::kPi;
+constexpr double kRestHopFraction = 0.01;    // rest: a rebound that would rise < 1% of d
+}    // namespace
+
+/* ---------------------------------------------------------------------- */
+
+FixBedloadWall::FixBedloadWall(LAMMPS *lmp, int narg, char **arg) :
+    Fix(lmp, narg, arg), bed_style(BED_FLAT), plane(0.0), bed_diameter(0.0), origin(0.0),
+    origin_set(false), height_sigma(0.0), sigma_set(false), seed(0), coeff_e(0.0), coeff_f(0.0),
+    coeffs_set(false), rest_speed(0.0), rest_auto(true), max_contacts(10), gravity(0.0),
+    rho_fluid(0.0), added_mass_coeff(0.0), nbins(50), vmax(0.0), lmax(0.0), hmax(0.0),
+    vmax_set(false), lmax_set(false), hmax_set(false), state(nullptr), nmax_state(0), sums{},
+    step_contacts(0), step_projected(0), step_max_contacts(0), reduced_sums{}, reduced_step{},
+    reduced_at(-1), events_every(100), events_fp(nullptr)
+{
+  if (!atom->radius_flag || !atom->rmass_flag)
+    error->all(FLERR,
+               "fix bedload/wall requires per-atom radius and mass (atom_style sphere), "
+               "atom_style {} has none",
+               atom->atom_style);
+  if (domain->triclinic) error->all(FLERR, "fix bedload/wall requires an orthogonal box");
+
+  parse_args(narg, arg);
+  build_bed();
+
+  restart_global = 1;
+  restart_peratom = 1;
+  create_attribute = 1;
+  vector_flag = 1;
+  size_vector = 16;
+  global_freq = 1;
+  extvector = 0;
+  array_flag = 1;
+  size_array_rows = nbins;
+  size_array_cols = 2 * NQ;
+  extarray = 0;
+  peratom_flag = 1;
+  size_peratom_cols = NCOL;
+  peratom_freq = 1;
+  nevery = 1;
+
+  histogram.assign(static_cast<size_t>(NQ) * nbins, 0.0);
+  reduced_histogram.assign(histogram.size(), 0.0);
+
+  FixBedloadWall::grow_arrays(atom->nmax);
+  atom->add_callback(Atom::GROW);
+  atom->add_callback(Atom::RESTART);
+  for (int i = 0; i < atom->nlocal; i++) FixBedloadWall::set_arrays(i);
+
+  if (!events_path.empty() && comm->me == 0) {
+    events_fp = fopen(events_path.c_str(), "w");
+    if (!events_fp)
+      error->one(FLERR, "fix bedload/wall: cannot open events file {}: {}", events_path,
+                 utils::getsyserror());
+    fputs("# fix bedload/wall events. Contact rows:\n"
+          "# c step time id x y alpha u_in v_in u_out v_out angle_in angle_out\n"
+          "# Hop rows (one bed contact, or lift-off, to the next):\n"
+          "# h step time id x_start length height duration\n",
+          events_fp);
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+FixBedloadWall::~FixBedloadWall()
+{
+  if (events_fp) fclose(events_fp);
+  atom->delete_callback(id, Atom::GROW);
+  atom->delete_callback(id, Atom::RESTART);
+  memory->destroy(state);
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixBedloadWall::parse_args(int narg, char **arg)
+{
+  if (narg < 4) error->all(FLERR, "fix bedload/wall needs a bed style: flat, regular or random");
+  int iarg = 3;
+  const char *style = arg[iarg];
+  if (strcmp(style, "flat") == 0) {
+    bed_style = BED_FLAT;
+    iarg++;
+  } else if (strcmp(style, "regular") == 0) {
+    bed_style = BED_REGULAR;
+    iarg++;
+  } else if (strcmp(style, "random") == 0) {
+    bed_style = BED_RANDOM;
+    if (iarg + 1 >= narg) error->all(FLERR, "fix bedload/wall: bed style random needs a seed");
+    seed = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
+    if (seed <= 0) error->all(FLERR, "fix bedload/wall: random bed seed must be > 0, got {}", seed);
+    iarg += 2;
+  } else {
+    error->all(FLERR, "fix bedload/wall: unknown bed style '{}' (valid: flat, regular, random)",
+               style);
+  }
+
+  auto need = [&](const char *keyword, int count, const char *names) {
+    if (iarg + count >= narg)
+      error->all(FLERR, "fix bedload/wall: keyword '{}' needs {} value(s): {}", keyword, count,
+                 names);
+  };
+  auto number = [&](int i) {
+    return utils::numeric(FLERR, arg[i], false, lmp);
+  };
+  auto unit_interval = [&](const char *name, double value) {
+    if (value < 0.0 || value > 1.0)
+      error->all(FLERR, "fix bedload/wall: {} must be between 0 and 1, got {}", name, value);
+  };
+
+  std::string coeff_file, coeff_name;
+  while (iarg < narg) {
+    const char *keyword = arg[iarg];
+    if (strcmp(keyword, "plane") == 0) {
+      need("plane", 1, "y");
+      plane = number(iarg + 1);
+      iarg += 2;
+    } else if (strcmp(keyword, "diameter") == 0) {
+      need("diameter", 1, "d_b");
+      bed_diameter = number(iarg + 1);
+      if (bed_diameter <= 0.0)
+        error->all(FLERR, "fix bedload/wall: keyword 'diameter' needs d_b > 0, got {}",
+                   bed_diameter);
+      iarg += 2;
+    } else if (strcmp(keyword, "origin") == 0) {
+      need("origin", 1, "x0");
+      origin = number(iarg + 1);
+      origin_set = true;
+      iarg += 2;
+    } else if (strcmp(keyword, "sigma") == 0) {
+      need("sigma", 1, "standard deviation of bed grain heights");
+      height_sigma = number(iarg + 1);
+      if (height_sigma < 0.0)
+        error->all(FLERR, "fix bedload/wall: keyword 'sigma' needs a value >= 0, got {}",
+                   height_sigma);
+      sigma_set = true;
+      iarg += 2;
+    } else if (strcmp(keyword, "restitution") == 0) {
+      need("restitution", 2, "e f");
+      coeff_e = number(iarg + 1);
+      coeff_f = number(iarg + 2);
+      unit_interval("e (tangential restitution)", coeff_e);
+      unit_interval("f (normal restitution)", coeff_f);
+      coeffs_set = true;
+      iarg += 3;
+    } else if (strcmp(keyword, "coeffs") == 0) {
+      need("coeffs", 2, "file name");
+      coeff_file = arg[iarg + 1];
+      coeff_name = arg[iarg + 2];
+      iarg += 3;
+    } else if (strcmp(keyword, "rest") == 0) {
+      need("rest", 1, "auto or a normal rebound speed");
+      if (strcmp(arg[iarg + 1], "auto") == 0) {
+        rest_auto = true;
+      } else {
+        rest_auto = false;
+        rest_speed = number(iarg + 1);
+        if (rest_speed < 0.0)
+          error->all(FLERR, "fix bedload/wall: keyword 'rest' needs a speed >= 0 or auto, got {}",
+                     rest_speed);
+      }
+      iarg += 2;
+    } else if (strcmp(keyword, "maxcontacts") == 0) {
+      need("maxcontacts", 1, "contacts per grain and step");
+      max_contacts = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
+      if (max_contacts < 1)
+        error->all(FLERR, "fix bedload/wall: keyword 'maxcontacts' needs a value >= 1, got {}",
+                   max_contacts);
+      iarg += 2;
+    } else if (strcmp(keyword, "histogram") == 0) {
+      need("histogram", 4, "nbins vmax lmax hmax");
+      nbins = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
+      vmax = number(iarg + 2);
+      lmax = number(iarg + 3);
+      hmax = number(iarg + 4);
+      if (nbins < 1)
+        error->all(FLERR, "fix bedload/wall: keyword 'histogram' needs nbins >= 1, got {}", nbins);
+      if (vmax <= 0.0 || lmax <= 0.0 || hmax <= 0.0)
+        error->all(FLERR,
+                   "fix bedload/wall: keyword 'histogram' needs vmax, lmax, hmax > 0, got {} {} {}",
+                   vmax, lmax, hmax);
+      vmax_set = lmax_set = hmax_set = true;
+      iarg += 5;
+    } else if (strcmp(keyword, "events") == 0) {
+      need("events", 2, "file every");
+      events_path = arg[iarg + 1];
+      events_every = utils::inumeric(FLERR, arg[iarg + 2], false, lmp);
+      if (events_every < 1)
+        error->all(FLERR, "fix bedload/wall: keyword 'events' needs every >= 1, got {}",
+                   events_every);
+      iarg += 3;
+    } else {
+      error->all(FLERR,
+                 "fix bedload/wall: unknown keyword '{}' (valid: plane, diameter, origin, sigma, "
+                 "restitution, coeffs, rest, maxcontacts, histogram, events)",
+                 keyword);
+    }
+  }
+
+  if (!coeff_file.empty()) {
+    read_coeffs(coeff_file, coeff_name);
+    coeffs_set = true;
+  }
+  if (!coeffs_set)
+    error->all(FLERR,
+               "fix bedload/wall: give the restitution coefficients: keyword "
+               "'restitution e f' or 'coeffs file name'");
+
+  if (bed_style != BED_FLAT) {
+    if (bed_diameter <= 0.0)
+      error->all(FLERR, "fix bedload/wall: bed style {} needs keyword 'diameter d_b'", style);
+    if (domain->dimension != 2)
+      error->all(FLERR,
+                 "fix bedload/wall: bed style {} is 2d only (a 3d bed needs a layer of bed "
+                 "spheres, see the doc); use bed style flat in 3d",
+                 style);
+  }
+  if (sigma_set && bed_style != BED_RANDOM)
+    error->all(FLERR, "fix bedload/wall: keyword 'sigma' applies to bed style random only");
+  if (bed_style == BED_RANDOM && !sigma_set) height_sigma = bed_diameter / 3.0;
+
+  if (plane >= domain->boxhi[1])
+    error->all(FLERR, "fix bedload/wall: the bed plane y = {} is not below the top of the box ({})",
+               plane, domain->boxhi[1]);
+  if (plane < domain->boxlo[1])
+    error->all(FLERR, "fix bedload/wall: the bed plane y = {} is below the bottom of the box ({})",
+               plane, domain->boxlo[1]);
+}
+
+/* ----------------------------------------------------------------------
+   restitution coefficients by name from a potentials file: lines "name e f"
+------------------------------------------------------------------------- */
+
+void FixBedloadWall::read_coeffs(const std::string &file, const std::string &name)
+{
+  double values[3] = {0.0, 0.0, 0.0};    // found, e, f
+  if (comm->me == 0) {
+    FILE *fp = utils::open_potential(file, lmp, nullptr);
+    if (!fp)
+      error->one(FLERR, "fix bedload/wall: cannot open coeffs file {}: {}", file,
+                 utils::getsyserror());
+    char line[512];
+    while (fgets(line, sizeof(line), fp)) {
+      char *hash = strchr(line, '#');
+      if (hash) *hash = '\0';
+      char entry[256];
+      double e, f;
+      if (sscanf(line, "%255s %lf %lf", entry, &e, &f) == 3 && name == entry) {
+        values[0] = 1.0;
+        values[1] = e;
+        values[2] = f;
+        break;
+      }
+    }
+    fclose(fp);
+  }
+  MPI_Bcast(values, 3, MPI_DOUBLE, 0, world);
+  if (values[0] == 0.0)
+    error->all(FLERR, "fix bedload/wall: no coefficient set '{}' in coeffs file {}", name, file);
+  coeff_e = values[1];
+  coeff_f = values[2];
+  if (coeff_e < 0.0 || coeff_e > 1.0 || coeff_f < 0.0 || coeff_f > 1.0)
+    error->all(FLERR, "fix bedload/wall: coefficient set '{}' in {} has e or f outside [0, 1]",
+               name, file);
+}
+
+/* ----------------------------------------------------------------------
+   bed geometry: identical on every rank (the random heights come from the seed)
+------------------------------------------------------------------------- */
+
+void FixBedloadWall::build_bed()
+{
+  if (bed_style == BED_FLAT) {
+    bed_plane = BEDLOAD::BedPlane(plane);
+    return;
+  }
+  if (!domain->xperiodic)
+    error->all(FLERR, "fix bedload/wall: bed style regular/random needs a periodic x boundary");
+  const double length = domain->xprd;
+  const double count = length / bed_diameter;
+  const long n = std::lround(count);
+  if (n < 1 || std::fabs(count - n) > 1e-9 * count)
+    error->all(FLERR,
+               "fix bedload/wall: the periodic length along x ({}) must be a whole number of bed "
+               "grain diameters d_b ({}): L/d_b = {}",
+               length, bed_diameter, count);
+  if (!origin_set) origin = domain->boxlo[0] + 0.5 * bed_diameter;
+  std::vector<double> heights(n, 0.0);
+  if (bed_style == BED_RANDOM)
+    heights = BEDLOAD::random_bed_heights(n, height_sigma, static_cast<std::uint64_t>(seed));
+  // the bed spacing is length / n, equal to d_b to within the check above
+  bed_row = BEDLOAD::BedRow(origin, length / n, plane, 0.5 * bed_diameter, heights);
+}
+
+/* ---------------------------------------------------------------------- */
+
+int FixBedloadWall::setmask()
+{
+  int mask = 0;
+  mask |= POST_INTEGRATE;
+  mask |= END_OF_STEP;
+  mask |= POST_RUN;
+  return mask;
+}
+
+/* ----------------------------------------------------------------------
+   rest auto and the default histogram ranges come from fix bedload/drag's weight
+------------------------------------------------------------------------- */
+
+void FixBedloadWall::init()
+{
+  gravity = rho_fluid = added_mass_coeff = 0.0;
+  for (int i = 0; i < modify->nfix; i++) {
+    if (strcmp(modify->fix[i]->style, "bedload/drag") != 0) continue;
+    int dim = 0;
+    auto *g = static_cast<double *>(modify->fix[i]->extract("gravity", dim));
+    auto *rho = static_cast<double *>(modify->fix[i]->extract("rho_fluid", dim));
+    auto *cm = static_cast<double *>(modify->fix[i]->extract("added_mass_coeff", dim));
+    if (g && rho && cm) {
+      gravity = *g;
+      rho_fluid = *rho;
+      added_mass_coeff = *cm;
+      break;
+    }
+  }
+  if (rest_auto && gravity <= 0.0)
+    error->all(FLERR,
+               "fix bedload/wall: 'rest auto' needs a fix bedload/drag with weight on; "
+               "otherwise give 'rest <normal speed>'");
+
+  double dmax_local = 0.0, dmax = 0.0;
+  for (int i = 0; i < atom->nlocal; i++)
+    if (atom->mask[i] & groupbit) dmax_local = std::max(dmax_local, 2.0 * atom->radius[i]);
+  MPI_Allreduce(&dmax_local, &dmax, 1, MPI_DOUBLE, MPI_MAX, world);
+  const double scale = bed_diameter > 0.0 ? bed_diameter : (dmax > 0.0 ? dmax : 1.0);
+  if (!lmax_set) lmax = 50.0 * scale;
+  if (!hmax_set) hmax = 10.0 * scale;
+  if (!vmax_set) vmax = gravity > 0.0 ? 20.0 * std::sqrt(gravity * scale) : 0.0;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixBedloadWall::setup(int /*vflag*/)
+{
+  save_start_of_step();
+  reduced_at = -1;
+}
+
+void FixBedloadWall::save_start_of_step()
+{
+  double **x = atom->x;
+  double **v = atom->v;
+  const int *mask = atom->mask;
+  for (int i = 0; i < atom->nlocal; i++) {
+    if (!(mask[i] & groupbit)) continue;
+    for (int k = 0; k < 3; k++) {
+      state[i][COL_X0 + k] = x[i][k];
+      state[i][COL_V0 + k] = v[i][k];
+    }
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixBedloadWall::post_integrate()
+{
+  step_contacts = step_projected = step_max_contacts = 0;
+  if (bed_style == BED_FLAT)
+    resolve_contacts(bed_plane);
+  else
+    resolve_contacts(bed_row);
+}
+
+/* ----------------------------------------------------------------------
+   The drag fix has moved each grain from x0 (start of step) to x1, with the
+   half-step velocity vh. Contacts are found along the chord x0 -> x1; the velocity
+   along it changes linearly by delta = 2 (vh - v0) over the step (the smooth forces).
+   At a contact (fraction s of the step) the grain rebounds by Eq. 3 and moves on from
+   the contact point for the rest of the step, where a second contact is searched.
+------------------------------------------------------------------------- */
+
+template <class BED> void FixBedloadWall::resolve_contacts(const BED &bed)
+{
+  double **x = atom->x;
+  double **v = atom->v;
+  const double *radius = atom->radius;
+  const int *mask = atom->mask;
+  const double dt = update->dt;
+  const double t_start = update->atime + (update->ntimestep - 1 - update->atimestep) * dt;
+
+  for (int i = 0; i < atom->nlocal; i++) {
+    if (!(mask[i] & groupbit)) continue;
+    double *s_i = state[i];
+    const double r = radius[i];
+    const Vec3 x0(s_i[COL_X0], s_i[COL_X0 + 1], s_i[COL_X0 + 2]);
+    const Vec3 v0(s_i[COL_V0], s_i[COL_V0 + 1], s_i[COL_V0 + 2]);
+    Vec3 x1(x[i][0], x[i][1], x[i][2]);
+    Vec3 vh(v[i][0], v[i][1], v[i][2]);
+    const Vec3 delta = 2.0 * (vh - v0);
+    const double threshold = rest_threshold(i);
+    int contacts = 0;
+
+    if (s_i[COL_STATE] == STATE_RESTING) {
+      // carried along the bed surface; lifts off when its free motion leaves it
+      const BEDLOAD::BedTouch touch = bed.settle(x1, r);
+      if (touch.count == 0) {
+        s_i[COL_STATE] = STATE_HOPPING;
+        s_i[COL_HOP_X] = unwrapped_x(i, x0[0]);
+        s_i[COL_HOP_TIME] = t_start;
+        s_i[COL_HOP_MAX] = x1[1] - plane;
+      } else {
+        x1 = touch.position;
+        int hit = 0;    // the bed grain it runs into fastest
+        for (int k = 1; k < touch.count; k++)
+          if (vh.dot(touch.normals[k]) < vh.dot(touch.normals[hit])) hit = k;
+        const Vec3 &n = touch.normals[hit];
+        const double vn = vh.dot(n);
+        if (vn < 0.0 && coeff_f * -vn >= threshold) {
+          // runs into a bed grain fast enough to bounce off it
+          const Vec3 v_out = BEDLOAD::rebound(vh, n, coeff_e, coeff_f);
+          const double time = t_start + dt;
+          record_contact(i, time, x1, n, vh, v_out);
+          s_i[COL_STATE] = STATE_HOPPING;
+          s_i[COL_HOP_X] = unwrapped_x(i, x1[0]);
+          s_i[COL_HOP_TIME] = time;
+          s_i[COL_HOP_MAX] = x1[1] - plane;
+          vh = v_out;
+          contacts = 1;
+        } else {
+          vh = BEDLOAD::without_inward_velocity(vh, touch);
+        }
+      }
+    } else {
+      double s_a = 0.0;    // fraction of the step at the start of the current chord
+      Vec3 xa = x0, wa = v0, xb = x1;
+      bool touched = false;
+      while (contacts < max_contacts) {
+        const BEDLOAD::BedContact contact = bed.first_contact(xa, xb, r);
+        if (!contact.found()) break;
+        const double s = s_a + (1.0 - s_a) * contact.tau;
+        const Vec3 xc = bed.touching_position(contact, xa + contact.tau * (xb - xa), r);
+        const Vec3 w = wa + (s - s_a) * delta;
+        const Vec3 &n = contact.normal;
+        const double vn = w.dot(n);
+        const double time = t_start + s * dt;
+        contacts++;
+        touched = true;
+        Vec3 w_out = BEDLOAD::rebound(w, n, coeff_e, coeff_f);
+        if (vn < 0.0) {
+          // a grain striking two bed grains at once (a pocket) makes no hop between them
+          if (s_i[COL_STATE] == STATE_HOPPING && time > s_i[COL_HOP_TIME])
+            record_hop(i, time, unwrapped_x(i, xc[0]));
+          record_contact(i, time, xc, n, w, w_out);
+        } else {
+          w_out = w;    // held against the bed by the smooth forces within the step
+        }
+        xa = xc;
+        s_a = s;
+        if (vn >= 0.0 || coeff_f * -vn < threshold) {
+          // too slow to leave the bed: from now on carried along its surface
+          s_i[COL_STATE] = STATE_RESTING;
+          wa = w_out - w_out.dot(n) * n;
+          xb = xa + dt * (1.0 - s_a) * wa;
+          break;
+        }
+        s_i[COL_STATE] = STATE_HOPPING;
+        s_i[COL_HOP_X] = unwrapped_x(i, xc[0]);
+        s_i[COL_HOP_TIME] = time;
+        s_i[COL_HOP_MAX] = xc[1] - plane;
+        wa = w_out;
+        xb = xa + dt * (1.0 - s_a) * (wa + 0.5 * (1.0 - s_a) * delta);
+      }
+      if (touched) {
+        x1 = xb;
+        vh = wa + (0.5 - s_a) * delta;
+      }
+    }
+
+    // never end a step inside or below the bed: place the grain on its surface
+    const BEDLOAD::BedTouch touch = bed.settle(x1, r);
+    if (touch.count > 0 && touch.position != x1) {
+      if (s_i[COL_STATE] != STATE_RESTING) {
+        step_projected++;
+        s_i[COL_STATE] = STATE_RESTING;
+      }
+      x1 = touch.position;
+      vh = BEDLOAD::without_inward_velocity(vh, touch);
+    }
+    if (s_i[COL_STATE] == STATE_HOPPING)
+      s_i[COL_HOP_MAX] = std::max(s_i[COL_HOP_MAX], x1[1] - plane);
+
+    for (int k = 0; k < 3; k++) {
+      x[i][k] = x1[k];
+      v[i][k] = vh[k];
+    }
+    step_contacts += contacts;
+    step_max_contacts = std::max(step_max_contacts, contacts);
+  }
+}
+
+/* ----------------------------------------------------------------------
+   normal rebound speed below which a grain stays on the bed. auto: the speed
+   that would lift the grain by 1% of its diameter against its submerged weight,
+   sqrt(2 g' 0.01 d), g' = g (m - rho V) / (m + C_M rho V)
+------------------------------------------------------------------------- */
+
+double FixBedloadWall::rest_threshold(int i) const
+{
+  if (!rest_auto) return rest_speed;
+  const double d = 2.0 * atom->radius[i];
+  const double volume = BEDLOAD::sphere_volume(d);
+  const double m = atom->rmass[i];
+  const double g_eff =
+      gravity * (m - rho_fluid * volume) / (m + added_mass_coeff * rho_fluid * volume);
+  return g_eff > 0.0 ? std::sqrt(2.0 * g_eff * kRestHopFraction * d) : 0.0;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixBedloadWall::record_contact(int i, double time, const Vec3 &at, const Vec3 &normal,
+                                    const Vec3 &v_in, const Vec3 &v_out)
+{
+  const double alpha = std::atan2(-normal[0], normal[1]) * kRadToDeg;    // rebound plane
+  const double angle_in = std::atan2(-v_in[1], v_in[0]) * kRadToDeg;
+  const double angle_out = std::atan2(v_out[1], v_out[0]) * kRadToDeg;
+  state[i][COL_CONTACTS] += 1.0;
+
+  sums[S_CONTACTS] += 1.0;
+  sums[S_UIN] += v_in[0];
+  sums[S_VIN] += v_in[1];
+  sums[S_UOUT] += v_out[0];
+  sums[S_VOUT] += v_out[1];
+  sums[S_ANGLE_IN] += angle_in;
+  sums[S_ANGLE_OUT] += angle_out;
+  if (vmax > 0.0) {
+    add_sample(Q_UIN, v_in[0], -vmax, vmax);
+    add_sample(Q_VIN, v_in[1], -vmax, vmax);
+    add_sample(Q_UOUT, v_out[0], -vmax, vmax);
+    add_sample(Q_VOUT, v_out[1], -vmax, vmax);
+  }
+  add_sample(Q_ANGLE_IN, angle_in, -180.0, 180.0);
+  add_sample(Q_ANGLE_OUT, angle_out, -180.0, 180.0);
+
+  if (events_path.empty()) return;
+  const double row[kEventFields] = {0.0,
+                                    static_cast<double>(update->ntimestep),
+                                    time,
+                                    static_cast<double>(atom->tag[i]),
+                                    unwrapped_x(i, at[0]),
+                                    at[1],
+                                    alpha,
+                                    v_in[0],
+                                    v_in[1],
+                                    v_out[0],
+                                    v_out[1],
+                                    angle_in,
+                                    angle_out};
+  event_buffer.insert(event_buffer.end(), row, row + kEventFields);
+}
+
+void FixBedloadWall::record_hop(int i, double time, double x_end)
+{
+  const double length = x_end - state[i][COL_HOP_X];
+  const double height = state[i][COL_HOP_MAX];
+  const double duration = time - state[i][COL_HOP_TIME];
+  sums[S_HOPS] += 1.0;
+  sums[S_LENGTH] += length;
+  sums[S_HEIGHT] += height;
+  sums[S_DURATION] += duration;
+  add_sample(Q_HOP_LENGTH, length, 0.0, lmax);
+  add_sample(Q_HOP_HEIGHT, height, 0.0, hmax);
+
+  if (events_path.empty()) return;
+  const double row[kEventFields] = {1.0,
+                                    static_cast<double>(update->ntimestep),
+                                    time,
+                                    static_cast<double>(atom->tag[i]),
+                                    state[i][COL_HOP_X],
+                                    length,
+                                    height,
+                                    duration,
+                                    0.0,
+                                    0.0,
+                                    0.0,
+                                    0.0,
+                                    0.0};
+  event_buffer.insert(event_buffer.end(), row, row + kEventFields);
+}
+
+void FixBedloadWall::add_sample(int quantity, double value, double low, double high)
+{
+  if (!(value >= low && value < high)) {
+    sums[S_OUTSIDE] += 1.0;
+    return;
+  }
+  const int bin = std::min(nbins - 1, static_cast<int>((value - low) / (high - low) * nbins));
+  histogram[static_cast<size_t>(quantity) * nbins + bin] += 1.0;
+}
+
+double FixBedloadWall::unwrapped_x(int i, double x) const
+{
+  const imageint image = atom->image[i];
+  const int xbox = (image & IMGMASK) - IMGMAX;
+  return x + xbox * domain->xprd;
+}
+
+/* ----------------------------------------------------------------------
+   end of step: a resting grain keeps no velocity into the bed; the state of the
+   start of the next step is saved; events are written every events_every steps
+------------------------------------------------------------------------- */
+
+void FixBedloadWall::end_of_step()
+{
+  if (bed_style == BED_FLAT)
+    hold_resting(bed_plane);
+  else
+    hold_resting(bed_row);
+  save_start_of_step();
+  if (!events_path.empty() && update->ntimestep % events_every == 0) flush_events();
+}
+
+template <class BED> void FixBedloadWall::hold_resting(const BED &bed)
+{
+  double **x = atom->x;
+  double **v = atom->v;
+  const int *mask = atom->mask;
+  for (int i = 0; i < atom->nlocal; i++) {
+    if (!(mask[i] & groupbit) || state[i][COL_STATE] != STATE_RESTING) continue;
+    const BEDLOAD::BedTouch touch = bed.settle(Vec3(x[i][0], x[i][1], x[i][2]), atom->radius[i]);
+    const Vec3 held = BEDLOAD::without_inward_velocity(Vec3(v[i][0], v[i][1], v[i][2]), touch);
+    for (int k = 0; k < 3; k++) v[i][k] = held[k];
+  }
+}
+
+void FixBedloadWall::post_run()
+{
+  if (!events_path.empty()) flush_events();
+}
+
+/* ----------------------------------------------------------------------
+   gather the event rows of all ranks on rank 0, sort them (so the file does not
+   depend on the number of ranks) and write them
+------------------------------------------------------------------------- */
+
+void FixBedloadWall::flush_events()
+{
+  const int nlocal_values = static_cast<int>(event_buffer.size());
+  std::vector<int> counts(comm->nprocs), displs(comm->nprocs);
+  MPI_Gather(&nlocal_values, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, world);
+  std::vector<double> all;
+  if (comm->me == 0) {
+    int total = 0;
+    for (int p = 0; p < comm->nprocs; p++) {
+      displs[p] = total;
+      total += counts[p];
+    }
+    all.resize(total);
+  }
+  MPI_Gatherv(event_buffer.data(), nlocal_values, MPI_DOUBLE, all.data(), counts.data(),
+              displs.data(), MPI_DOUBLE, 0, world);
+  event_buffer.clear();
+  if (comm->me != 0 || !events_fp) return;
+
+  const size_t rows = all.size() / kEventFields;
+  std::vector<size_t> order(rows);
+  for (size_t r = 0; r < rows; r++) order[r] = r;
+  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+    const double *ra = &all[a * kEventFields], *rb = &all[b * kEventFields];
+    for (int k : {1, 2, 3, 0})
+      if (ra[k] != rb[k]) return ra[k] < rb[k];
+    return false;
+  });
+  for (size_t r : order) {
+    const double *row = &all[r * kEventFields];
+    if (row[0] == 0.0)
+      fmt::print(
+          events_fp,
+          "c {} {:.12g} {} {:.12g} {:.12g} {:.8g} {:.10g} {:.10g} {:.10g} {:.10g} {:.8g} {:.8g}\n",
+          static_cast<bigint>(row[1]), row[2], static_cast<tagint>(row[3]), row[4], row[5], row[6],
+          row[7], row[8], row[9], row[10], row[11], row[12]);
+    else
+      fmt::print(events_fp, "h {} {:.12g} {} {:.12g} {:.12g} {:.12g} {:.12g}\n",
+                 static_cast<bigint>(row[1]), row[2], static_cast<tagint>(row[3]), row[4], row[5],
+                 row[6], row[7]);
+  }
+  fflush(events_fp);
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixBedloadWall::reduce()
+{
+  if (reduced_at == update->ntimestep) return;
+  MPI_Allreduce(sums, reduced_sums, NSUM, MPI_DOUBLE, MPI_SUM, world);
+  MPI_Allreduce(histogram.data(), reduced_histogram.data(), static_cast<int>(histogram.size()),
+                MPI_DOUBLE, MPI_SUM, world);
+  double resting = 0.0;
+  for (int i = 0; i < atom->nlocal; i++)
+    if ((atom->mask[i] & groupbit) && state[i][COL_STATE] == STATE_RESTING) resting += 1.0;
+  const double local_step[3] = {resting, static_cast<double>(step_contacts),
+                                static_cast<double>(step_projected)};
+  MPI_Allreduce(local_step, reduced_step, 3, MPI_DOUBLE, MPI_SUM, world);
+  double local_max = step_max_contacts;
+  MPI_Allreduce(&local_max, &reduced_step[3], 1, MPI_DOUBLE, MPI_MAX, world);
+  reduced_at = update->ntimestep;
+}
+
+double FixBedloadWall::compute_vector(int n)
+{
+  reduce();
+  const double *s = reduced_sums;
+  auto mean = [](double sum, double count) {
+    return count > 0.0 ? sum / count : 0.0;
+  };
+  switch (n) {
+    case 0:
+      return s[S_CONTACTS];
+    case 1:
+      return s[S_HOPS];
+    case 2:
+      return mean(s[S_UIN], s[S_CONTACTS]);
+    case 3:
+      return mean(s[S_VIN], s[S_CONTACTS]);
+    case 4:
+      return mean(s[S_UOUT], s[S_CONTACTS]);
+    case 5:
+      return mean(s[S_VOUT], s[S_CONTACTS]);
+    case 6:
+      return mean(s[S_ANGLE_IN], s[S_CONTACTS]);
+    case 7:
+      return mean(s[S_ANGLE_OUT], s[S_CONTACTS]);
+    case 8:
+      return mean(s[S_LENGTH], s[S_HOPS]);
+    case 9:
+      return mean(s[S_HEIGHT], s[S_HOPS]);
+    case 10:
+      return mean(s[S_DURATION], s[S_HOPS]);
+    case 11:
+      return reduced_step[0];
+    case 12:
+      return reduced_step[1];
+    case 13:
+      return reduced_step[2];
+    case 14:
+      return s[S_OUTSIDE];
+    default:
+      return reduced_step[3];
+  }
+}
+
+/* ----------------------------------------------------------------------
+   global array: column 2q+1 bin centre, 2q+2 probability density of quantity q
+------------------------------------------------------------------------- */
+
+double FixBedloadWall::compute_array(int row, int column)
+{
+  reduce();
+  const int q = column / 2;
+  double low = 0.0, high = 0.0;
+  if (q <= Q_VOUT) {
+    if (vmax <= 0.0)
+      error->all(FLERR,
+                 "fix bedload/wall: velocity histograms need a range: keyword "
+                 "'histogram' (no fix bedload/drag weight to scale them from)");
+    low = -vmax;
+    high = vmax;
+  } else if (q <= Q_ANGLE_OUT) {
+    low = -180.0;
+    high = 180.0;
+  } else {
+    high = (q == Q_HOP_LENGTH) ? lmax : hmax;
+  }
+  const double width = (high - low) / nbins;
+  if (column % 2 == 0) return low + (row + 0.5) * width;
+  const double *counts = &reduced_histogram[static_cast<size_t>(q) * nbins];
+  double total = 0.0;
+  for (int b = 0; b < nbins; b++) total += counts[b];
+  return total > 0.0 ? counts[row] / (total * width) : 0.0;
+}
+
+/* ----------------------------------------------------------------------
+   global restart: the totals (sums and histograms) of all ranks, kept on rank 0
+------------------------------------------------------------------------- */
+
+void FixBedloadWall::write_restart(FILE *fp)
+{
+  std::vector<double> list(1 + NSUM + histogram.size());
+  std::vector<double> local(list.size(), 0.0);
+  local[0] = nbins;
+  std::copy(sums, sums + NSUM, local.begin() + 1);
+  std::copy(histogram.begin(), histogram.end(), local.begin() + 1 + NSUM);
+  MPI_Reduce(local.data() + 1, list.data() + 1, static_cast<int>(list.size()) - 1, MPI_DOUBLE,
+             MPI_SUM, 0, world);
+  list[0] = nbins;
+  if (comm->me == 0) {
+    const int size = static_cast<int>(list.size() * sizeof(double));
+    fwrite(&size, sizeof(int), 1, fp);
+    fwrite(list.data(), sizeof(double), list.size(), fp);
+  }
+}
+
+void FixBedloadWall::restart(char *buf)
+{
+  const auto *list = reinterpret_cast<const double *>(buf);
+  if (static_cast<int>(list[0]) != nbins)
+    error->all(FLERR, "fix bedload/wall: restart file has {} histogram bins, the command {}",
+               static_cast<int>(list[0]), nbins);
+  if (comm->me != 0) return;    // the totals live on rank 0; the others start from zero
+  std::copy(list + 1, list + 1 + NSUM, sums);
+  std::copy(list + 1 + NSUM, list + 1 + NSUM + histogram.size(), histogram.begin());
+}
+
+/* ----------------------------------------------------------------------
+   per-atom state: migrates with the grain and survives restart
+------------------------------------------------------------------------- */
+
+void FixBedloadWall::grow_arrays(int nmax)
+{
+  memory->grow(state, nmax, NCOL, "bedload/wall:state");
+  array_atom = state;
+  nmax_state = nmax;
+}
+
+void FixBedloadWall::copy_arrays(int i, int j, int /*delflag*/)
+{
+  for (int k = 0; k < NCOL; k++) state[j][k] = state[i][k];
+}
+
+void FixBedloadWall::set_arrays(int i)
+{
+  for (int k = 0; k < NCOL; k++) state[i][k] = 0.0;
+  state[i][COL_STATE] = STATE_AIRBORNE;
+  for (int k = 0; k < 3; k++) {
+    state[i][COL_X0 + k] = atom->x[i][k];
+    state[i][COL_V0 + k] = atom->v[i][k];
+  }
+}
+
+int FixBedloadWall::pack_exchange(int i, double *buf)
+{
+  for (int k = 0; k < NCOL; k++) buf[k] = state[i][k];
+  return NCOL;
+}
+
+int FixBedloadWall::unpack_exchange(int nlocal, double *buf)
+{
+  for (int k = 0; k < NCOL; k++) state[nlocal][k] = buf[k];
+  return NCOL;
+}
+
+int FixBedloadWall::pack_restart(int i, double *buf)
+{
+  buf[0] = NCOL + 1;
+  for (int k = 0; k < NCOL; k++) buf[k + 1] = state[i][k];
+  return NCOL + 1;
+}
+
+void FixBedloadWall::unpack_restart(int nlocal, int nth)
+{
+  double **extra = atom->extra;
+  int m = 0;
+  for (int i = 0; i < nth; i++) m += static_cast<int>(extra[nlocal][m]);
+  m++;
+  for (int k = 0; k < NCOL; k++) state[nlocal][k] = extra[nlocal][m++];
+}
+
+int FixBedloadWall::size_restart(int /*nlocal*/)
+{
+  return NCOL + 1;
+}
+
+int FixBedloadWall::maxsize_restart()
+{
+  return NCOL + 1;
+}
+
+double FixBedloadWall::memory_usage()
+{
+  return static_cast<double>(nmax_state) * NCOL * sizeof(double) +
+      static_cast<double>(histogram.size()) * 2 * sizeof(double) +
+      static_cast<double>(event_buffer.capacity()) * sizeof(double);
+}
