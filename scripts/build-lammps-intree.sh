@@ -19,11 +19,10 @@ for f in "$here"/src/USER-BEDLOAD/*.h "$here"/src/USER-BEDLOAD/*.cpp; do
   rm -f "$tree/src/$(basename "$f")"
   cp "$f" "$tree/src/"
 done
-if [ ! -f "$build/CMakeCache.txt" ]; then
-  cmake -S "$tree/cmake" -B "$build" -DCMAKE_BUILD_TYPE=Release -DBUILD_MPI=on -DBUILD_OMP=off \
-    -DCMAKE_CXX_FLAGS="-I/usr/include/eigen3" -DWITH_JPEG=off -DWITH_PNG=off -DWITH_FFMPEG=off \
-    -DWITH_GZIP=on -DBUILD_TOOLS=off -DBUILD_DOC=off >"$build.configure.log" 2>&1 ||
-    { cat "$build.configure.log"; exit 1; }
-fi
+# configured every time: LAMMPS's CMake finds the style sources (and new ones) by glob
+cmake -S "$tree/cmake" -B "$build" -DCMAKE_BUILD_TYPE=Release -DBUILD_MPI=on -DBUILD_OMP=off \
+  -DCMAKE_CXX_FLAGS="-I/usr/include/eigen3" -DWITH_JPEG=off -DWITH_PNG=off -DWITH_FFMPEG=off \
+  -DWITH_GZIP=on -DBUILD_TOOLS=off -DBUILD_DOC=off >"$build.configure.log" 2>&1 ||
+  { cat "$build.configure.log"; exit 1; }
 cmake --build "$build" -j "$(nproc)" >"$build.build.log" 2>&1 || { tail -50 "$build.build.log"; exit 1; }
 echo "$build/lmp"

@@ -207,6 +207,10 @@ void FixBedloadWall::parse_args(int narg, char **arg)
                    vmax, lmax, hmax);
       vmax_set = lmax_set = hmax_set = true;
       iarg += 5;
+    } else if (strcmp(keyword, "bedfile") == 0) {
+      need("bedfile", 1, "file");
+      bed_path = arg[iarg + 1];
+      iarg += 2;
     } else if (strcmp(keyword, "events") == 0) {
       need("events", 2, "file every");
       events_path = arg[iarg + 1];
@@ -218,7 +222,7 @@ void FixBedloadWall::parse_args(int narg, char **arg)
     } else {
       error->all(FLERR,
                  "fix bedload/wall: unknown keyword '{}' (valid: plane, diameter, origin, sigma, "
-                 "restitution, coeffs, rest, maxcontacts, histogram, events)",
+                 "restitution, coeffs, rest, maxcontacts, histogram, events, bedfile)",
                  keyword);
     }
   }
@@ -316,6 +320,32 @@ void FixBedloadWall::build_bed()
     heights = BEDLOAD::random_bed_heights(n, height_sigma, static_cast<std::uint64_t>(seed));
   // the bed spacing is length / n, equal to d_b to within the check above
   bed_row = BEDLOAD::BedRow(origin, length / n, plane, 0.5 * bed_diameter, heights);
+
+  // every rank must hold the same bed: compare the heights' sum and sum of squares
+  double local[2] = {0.0, 0.0};
+  for (double h : heights) {
+    local[0] += h;
+    local[1] += h * h;
+  }
+  double low[2], high[2];
+  MPI_Allreduce(local, low, 2, MPI_DOUBLE, MPI_MIN, world);
+  MPI_Allreduce(local, high, 2, MPI_DOUBLE, MPI_MAX, world);
+  if (low[0] != high[0] || low[1] != high[1])
+    error->all(FLERR, "fix bedload/wall: the random bed differs between MPI ranks");
+
+  if (!bed_path.empty() && comm->me == 0) {
+    FILE *fp = fopen(bed_path.c_str(), "w");
+    if (!fp)
+      error->one(FLERR, "fix bedload/wall: cannot open bedfile {}: {}", bed_path,
+                 utils::getsyserror());
+    fmt::print(fp, "# fix bedload/wall bed grains: index x y (centre), diameter {:.17g}\n",
+               bed_diameter);
+    for (long k = 0; k < n; k++) {
+      const Vec3 c = bed_row.centre(k);
+      fmt::print(fp, "{} {:.17g} {:.17g}\n", k, c[0], c[1]);
+    }
+    fclose(fp);
+  }
 }
 
 /* ---------------------------------------------------------------------- */
@@ -412,7 +442,7 @@ template <class BED> void FixBedloadWall::resolve_contacts(const BED &bed)
   const double *radius = atom->radius;
   const int *mask = atom->mask;
   const double dt = update->dt;
-  const double t_start = update->atime + (update->ntimestep - 1 - update->atimestep) * dt;
+  const double t_start = clock;    // time since the fix was defined, at the start of the step
 
   for (int i = 0; i < atom->nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
@@ -570,7 +600,7 @@ void FixBedloadWall::record_contact(int i, double time, const Vec3 &at, const Ve
   if (events_path.empty()) return;
   const double row[kEventFields] = {0.0,
                                     static_cast<double>(update->ntimestep),
-                                    time,
+                                    lammps_time(time),
                                     static_cast<double>(atom->tag[i]),
                                     unwrapped_x(i, at[0]),
                                     at[1],
@@ -599,7 +629,7 @@ void FixBedloadWall::record_hop(int i, double time, double x_end)
   if (events_path.empty()) return;
   const double row[kEventFields] = {1.0,
                                     static_cast<double>(update->ntimestep),
-                                    time,
+                                    lammps_time(time),
                                     static_cast<double>(atom->tag[i]),
                                     state[i][COL_HOP_X],
                                     length,
@@ -623,6 +653,14 @@ void FixBedloadWall::add_sample(int quantity, double value, double low, double h
   histogram[static_cast<size_t>(quantity) * nbins + bin] += 1.0;
 }
 
+// LAMMPS's simulation time of a moment given on the fix's clock within the current step
+double FixBedloadWall::lammps_time(double time_on_clock) const
+{
+  const double step_start =
+      update->atime + (update->ntimestep - 1 - update->atimestep) * update->dt;
+  return step_start + (time_on_clock - clock);
+}
+
 double FixBedloadWall::unwrapped_x(int i, double x) const
 {
   const imageint image = atom->image[i];
@@ -642,6 +680,7 @@ void FixBedloadWall::end_of_step()
   else
     hold_resting(bed_row);
   save_start_of_step();
+  clock += update->dt;
   if (!events_path.empty() && update->ntimestep % events_every == 0) flush_events();
 }
 
@@ -699,13 +738,13 @@ void FixBedloadWall::flush_events()
   for (size_t r : order) {
     const double *row = &all[r * kEventFields];
     if (row[0] == 0.0)
-      fmt::print(
-          events_fp,
-          "c {} {:.12g} {} {:.12g} {:.12g} {:.8g} {:.10g} {:.10g} {:.10g} {:.10g} {:.8g} {:.8g}\n",
-          static_cast<bigint>(row[1]), row[2], static_cast<tagint>(row[3]), row[4], row[5], row[6],
-          row[7], row[8], row[9], row[10], row[11], row[12]);
+      fmt::print(events_fp,
+                 "c {} {:.15g} {} {:.15g} {:.15g} {:.10g} {:.15g} {:.15g} {:.15g} {:.15g} "
+                 "{:.10g} {:.10g}\n",
+                 static_cast<bigint>(row[1]), row[2], static_cast<tagint>(row[3]), row[4], row[5],
+                 row[6], row[7], row[8], row[9], row[10], row[11], row[12]);
     else
-      fmt::print(events_fp, "h {} {:.12g} {} {:.12g} {:.12g} {:.12g} {:.12g}\n",
+      fmt::print(events_fp, "h {} {:.15g} {} {:.15g} {:.15g} {:.15g} {:.15g}\n",
                  static_cast<bigint>(row[1]), row[2], static_cast<tagint>(row[3]), row[4], row[5],
                  row[6], row[7]);
   }
@@ -810,14 +849,15 @@ double FixBedloadWall::compute_array(int row, int column)
 
 void FixBedloadWall::write_restart(FILE *fp)
 {
-  std::vector<double> list(1 + NSUM + histogram.size());
+  std::vector<double> list(2 + NSUM + histogram.size());
   std::vector<double> local(list.size(), 0.0);
   local[0] = nbins;
   std::copy(sums, sums + NSUM, local.begin() + 1);
   std::copy(histogram.begin(), histogram.end(), local.begin() + 1 + NSUM);
-  MPI_Reduce(local.data() + 1, list.data() + 1, static_cast<int>(list.size()) - 1, MPI_DOUBLE,
+  MPI_Reduce(local.data() + 1, list.data() + 1, static_cast<int>(list.size()) - 2, MPI_DOUBLE,
              MPI_SUM, 0, world);
   list[0] = nbins;
+  list.back() = clock;
   if (comm->me == 0) {
     const int size = static_cast<int>(list.size() * sizeof(double));
     fwrite(&size, sizeof(int), 1, fp);
@@ -831,6 +871,7 @@ void FixBedloadWall::restart(char *buf)
   if (static_cast<int>(list[0]) != nbins)
     error->all(FLERR, "fix bedload/wall: restart file has {} histogram bins, the command {}",
                static_cast<int>(list[0]), nbins);
+  clock = list[1 + NSUM + histogram.size()];
   if (comm->me != 0) return;    // the totals live on rank 0; the others start from zero
   std::copy(list + 1, list + 1 + NSUM, sums);
   std::copy(list + 1 + NSUM, list + 1 + NSUM + histogram.size(), histogram.begin());

@@ -129,8 +129,10 @@ class FixBedloadWall : public Fix {
   std::vector<double> reduced_histogram;
   double reduced_step[4];    // resting, contacts, projected, max contacts (last step)
   bigint reduced_at;         // timestep of the last reduction (-1: none)
+  double clock;              // simulated time since the fix was defined (survives restart)
 
-  // event file
+  // bed grain file and event file
+  std::string bed_path;
   std::string events_path;
   int events_every;
   FILE *events_fp;
@@ -150,6 +152,7 @@ class FixBedloadWall : public Fix {
   void reduce();
   void flush_events();
   double unwrapped_x(int i, double x) const;
+  double lammps_time(double time_on_clock) const;
 };
 
 }    // namespace LAMMPS_NS

@@ -1,0 +1,477 @@
+"""fix bedload/wall through real LAMMPS: rebound against Eq. 3, back-interpolated contacts,
+rest and rolling, tunnelling, hop statistics against a hand computation, the random bed,
+MPI ranks, restart, bad input and the example."""
+
+import math
+import os
+
+import numpy as np
+import pytest
+
+import bedload
+from bedload import runner
+from bedload.dump import read_frames
+from bedload.events import read_wall_events
+
+D = 0.5
+G_EFF = 980.0 * (2.6 - 1.0) / (2.6 + 0.5)    # submerged weight over inertial mass (cm/s^2)
+
+RTOL_EXACT = 1e-12      # straight-line motion: contacts and rebounds are exact
+RTOL_HOPS = 1e-4        # hop statistics under gravity against the closed form at dt = 1e-4 s
+
+
+class Bed:
+    """In-process LAMMPS: grains over a bed, fix bedload/drag + fix bedload/wall."""
+
+    def __init__(self, tmp_path, wall, grains, drag="weight 980 0 -1 0", dt=1e-3,
+                 length=10.0, height=20.0, events=True):
+        self.events_path = tmp_path / "events.txt"
+        self.lmp = bedload.lammps(cmdargs=["-log", "none", "-screen", "none", "-nocite"])
+        commands = ["units cgs", "dimension 2", "boundary p f p", "atom_style sphere",
+                    "atom_modify map array",
+                    f"region box block 0 {length} -1 {height} -0.25 0.25", "create_box 1 box",
+                    "neigh_modify delay 0 every 1 check yes"]
+        for x, y, *_ in grains:
+            commands.append(f"create_atoms 1 single {x} {y} 0")
+        commands += [f"set type 1 diameter {D}", "set type 1 density 2.6"]
+        for i, g in enumerate(grains):
+            if len(g) > 2:
+                commands.append(f"set atom {i + 1} vx {g[2]} vy {g[3]}")
+        commands += [f"fix fluid all bedload/drag fluid 1.0 0.01 {drag}",
+                     f"fix bed all bedload/wall {wall}"
+                     + (f" events {self.events_path} 1" if events else ""),
+                     "fix 2d all enforce2d", f"timestep {dt}", "run 0 post no"]
+        self.lmp.commands_string("\n".join(commands))
+
+    def run(self, steps):
+        self.lmp.command(f"run {steps} pre no post no")
+        return self
+
+    def state(self):
+        n = self.lmp.get_natoms()
+        order = np.argsort(np.array(self.lmp.numpy.extract_atom("id")[:n]))
+        x = np.array(self.lmp.numpy.extract_atom("x")[:n])[order]
+        v = np.array(self.lmp.numpy.extract_atom("v")[:n])[order]
+        return x, v
+
+    def vector(self, index):
+        return self.lmp.extract_fix("bed", 0, 1, index)
+
+    def peratom(self):
+        n = self.lmp.get_natoms()
+        order = np.argsort(np.array(self.lmp.numpy.extract_atom("id")[:n]))
+        return np.array(self.lmp.numpy.extract_fix("bed", 1, 2)[:n])[order]
+
+    def events(self):
+        self.lmp.command("run 0 post no")    # post_run flushes the buffer
+        return read_wall_events(self.events_path)
+
+    def close(self):
+        self.lmp.close()
+
+
+@pytest.fixture
+def bed(tmp_path):
+    made = []
+
+    def make(*args, **kwargs):
+        b = Bed(tmp_path, *args, **kwargs)
+        made.append(b)
+        return b
+
+    yield make
+    for b in made:
+        b.close()
+
+
+def free(e, f, style="flat"):
+    """A wall with no rest threshold, for tests of single rebounds without gravity."""
+    return f"{style} diameter {D} restitution {e} {f} rest 0" if style != "flat" else \
+        f"flat plane 0.0 restitution {e} {f} rest 0"
+
+
+@pytest.mark.parametrize("e,f", [(0.7, 0.4), (0.55, 0.4), (1.0, 1.0), (0.0, 0.0)])
+def test_flat_bed_rebound_is_exactly_eu_minus_fv(bed, e, f):
+    b = bed(free(e, f), [(2.0, 1.0, 40.0, -30.0)], drag="drag off", dt=1e-3)
+    b.run(200)
+    _, v = b.state()
+    contacts, hops = b.events()
+    assert len(contacts["time"]) == 1
+    assert contacts["u_out"][0] == pytest.approx(e * 40.0, rel=RTOL_EXACT, abs=1e-12)
+    assert contacts["v_out"][0] == pytest.approx(f * 30.0, rel=RTOL_EXACT, abs=1e-12)
+    assert v[0, 0] == pytest.approx(e * 40.0, rel=RTOL_EXACT, abs=1e-12)
+    assert v[0, 1] == pytest.approx(f * 30.0, rel=RTOL_EXACT, abs=1e-12)
+
+
+def rebound_matrix(alpha, e, f):
+    c, s = math.cos(alpha), math.sin(alpha)
+    return np.array([[e * c * c - f * s * s, (e + f) * c * s],
+                     [(e + f) * c * s, e * s * s - f * c * c]])
+
+
+@pytest.mark.parametrize("offset", [-0.2, -0.1, -0.03, 0.0, 0.05, 0.12, 0.2])
+def test_contact_at_known_angle_rebounds_as_matrix_of_eq3(bed, offset):
+    """A grain falls straight onto the bed grain at x = 2.25 with a horizontal offset:
+    the contact normal is known, so the rebound must be Xi_0(alpha) v_in."""
+    centre = 2.25          # bed grain centres at 0.25 + 0.5 k
+    v_in = np.array([0.0, -50.0])
+    b = bed(free(0.7, 0.4, "regular"), [(centre + offset, 3.0, *v_in)], drag="drag off")
+    b.run(150)
+    contacts, _ = b.events()
+    assert len(contacts["time"]) == 1
+    n = np.array([offset, math.sqrt(D * D - offset * offset)]) / D
+    alpha = math.atan2(-n[0], n[1])
+    expected = rebound_matrix(alpha, 0.7, 0.4) @ v_in
+    assert contacts["alpha"][0] == pytest.approx(math.degrees(alpha), abs=1e-6)
+    np.testing.assert_allclose([contacts["u_out"][0], contacts["v_out"][0]], expected,
+                               rtol=1e-10, atol=1e-10)
+
+
+def test_contact_point_and_time_equal_linear_motion(bed):
+    x0, y0, u, v = 1.3, 2.0, 20.0, -40.0
+    b = bed(free(0.7, 0.4, "regular"), [(x0, y0, u, v)], drag="drag off", dt=7e-4)
+    b.run(100)
+    contacts, _ = b.events()
+    t, xc, yc = contacts["time"][0], contacts["x"][0], contacts["y"][0]
+    # exact: first t with |(x0 + u t, y0 + v t) - c_k| = d over the bed grains
+    best = None
+    for k in range(20):
+        c = np.array([0.25 + 0.5 * k, 0.0])
+        p0, w = np.array([x0, y0]) - c, np.array([u, v])
+        a, bb, cc = w @ w, p0 @ w, p0 @ p0 - D * D
+        disc = bb * bb - a * cc
+        if disc > 0 and bb < 0:
+            root = (-bb - math.sqrt(disc)) / a
+            best = root if best is None else min(best, root)
+    assert t == pytest.approx(best, rel=RTOL_EXACT)
+    assert xc == pytest.approx(x0 + u * best, rel=RTOL_EXACT)
+    assert yc == pytest.approx(y0 + v * best, rel=RTOL_EXACT)
+
+
+def test_kinetic_energy_never_increases_at_contacts(bed):
+    b = bed(f"regular diameter {D} restitution 0.7 0.4",
+            [(1.0 + 0.9 * i, 1.0 + 0.3 * i) for i in range(10)],
+            drag="weight 980 0 -1 0 flow log 13.6 0.4 0.5 0.0", dt=5e-4, length=20.0)
+    b.run(4000)
+    contacts, _ = b.events()
+    assert len(contacts["time"]) > 200
+    e_in = contacts["u_in"] ** 2 + contacts["v_in"] ** 2
+    e_out = contacts["u_out"] ** 2 + contacts["v_out"] ** 2
+    assert np.all(e_out <= e_in * (1 + 1e-12))
+
+
+def surface_height(x, style):
+    if style == "flat":
+        return np.full_like(x, D / 2)
+    centres = 0.25 + 0.5 * np.arange(-2, 44)
+    dx = np.abs(x[:, None] - centres[None, :])
+    h = np.where(dx < D, np.sqrt(np.maximum(D * D - dx * dx, 0.0)), -np.inf)
+    return h.max(axis=1)
+
+
+@pytest.mark.parametrize("style", ["flat", "regular"])
+def test_dropped_grain_comes_to_rest_and_stays(bed, style):
+    wall = f"{style} diameter {D} restitution 0.7 0.4" if style != "flat" else \
+        "flat plane 0.0 restitution 0.7 0.4"
+    b = bed(wall, [(5.1, 3.0)], dt=1e-3)
+    ys = []
+    for _ in range(60):
+        b.run(10)
+        x, v = b.state()
+        ys.append((x[0, 0], x[0, 1], v[0, 0], v[0, 1]))
+    ys = np.array(ys)
+    assert np.all(np.isfinite(ys))
+    assert np.all(ys[:, 1] >= surface_height(ys[:, 0], style) - 1e-12)
+    rest_x, rest_y = ys[-1, 0], ys[-1, 1]
+    # at rest: no velocity, on the bed, and it stays put
+    assert b.peratom()[0, 0] == 2    # state: resting
+    assert abs(ys[-1, 2]) == 0.0 and abs(ys[-1, 3]) == 0.0
+    b.run(2000)
+    x, v = b.state()
+    assert x[0, 0] == pytest.approx(rest_x, abs=1e-12) and x[0, 1] == pytest.approx(rest_y, abs=1e-12)
+    assert np.all(v == 0.0)
+    # bounded: a handful of bounces, not infinitely many
+    assert b.vector(0) < 30
+    if style == "regular":    # in the pocket between two bed grains
+        assert rest_y == pytest.approx(math.sqrt(0.75) * D, rel=1e-9)
+        assert (rest_x - 0.25) / 0.5 % 1.0 == pytest.approx(0.5, abs=1e-9)
+
+
+@pytest.mark.parametrize("ustar,regime", [(4.0, "rest"), (5.0, "rolls"), (9.4, "saltates")])
+def test_weak_flow_rolls_strong_flow_saltates(bed, ustar, regime):
+    b = bed(f"regular diameter {D} restitution 0.7 0.4", [(5.0, 0.44)],
+            drag=f"weight 980 0 -1 0 flow log {ustar} 0.4 0.5 0.0", dt=5e-4, events=False)
+    heights, xs = [], []
+    for _ in range(100):
+        b.run(100)
+        x, _ = b.state()
+        heights.append(x[0, 1])
+    ix = b.lmp.numpy.extract_atom("image")[0]
+    x, _ = b.state()
+    travelled = x[0, 0] + ((int(ix) & 1023) - 512) * 10.0 - 5.0
+    highest = max(heights) / D
+    if regime == "rest":
+        assert abs(travelled) < D and highest < 0.9
+    elif regime == "rolls":
+        assert travelled > 10 * D and highest < 1.3    # near the bed, never a real hop
+    else:
+        assert travelled > 50 * D and b.vector(9) / D > 1.0 and b.vector(8) / D > 2.0
+
+
+def test_fast_grain_never_ends_below_the_bed(bed):
+    """500 cm/s at dt = 5e-3 s: 5 bed spacings per step, shot into the bed."""
+    b = bed(f"regular diameter {D} restitution 0.7 0.4", [(1.0, 1.5, 500.0, -300.0)],
+            drag="drag off weight 980 0 -1 0", dt=5e-3, events=False, height=100.0)
+    for _ in range(200):
+        b.run(1)
+        x, v = b.state()
+        assert np.all(np.isfinite(x)) and np.all(np.isfinite(v))
+        assert x[0, 1] >= surface_height(x[:1, 0] % 10.0, "regular")[0] - 1e-12
+    assert b.vector(0) >= 1
+
+
+def hop_closed_form(h0, u0, e, f, count):
+    """Flat bed, gravity only: launch speeds f^k v_1; durations, lengths, heights."""
+    v_launch = f * math.sqrt(2 * G_EFF * (h0 - D / 2))
+    hops = []
+    u = u0
+    for _ in range(count):
+        u = e * u
+        duration = 2 * v_launch / G_EFF
+        hops.append((u * duration, D / 2 + v_launch ** 2 / (2 * G_EFF), duration))
+        v_launch *= f
+    return np.array(hops)
+
+
+def test_hop_statistics_equal_hand_computation(bed):
+    e, f, h0, u0 = 0.9, 0.8, 2.0, 10.0
+    b = bed(f"flat plane 0.0 restitution {e} {f} rest 0", [(1.0, h0, u0, 0.0)],
+            drag="drag off weight 980 0 -1 0", dt=1e-4, length=200.0)
+    b.run(6000)
+    contacts, hops = b.events()
+    expected = hop_closed_form(h0, u0, e, f, 4)
+    assert len(hops["length"]) >= 4 and len(contacts["time"]) == len(hops["length"]) + 1
+    np.testing.assert_allclose(hops["length"][:4], expected[:, 0], rtol=RTOL_HOPS)
+    np.testing.assert_allclose(hops["height"][:4], expected[:, 1], rtol=RTOL_HOPS)
+    np.testing.assert_allclose(hops["duration"][:4], expected[:, 2], rtol=RTOL_HOPS)
+    # the global vector holds the same counts and means
+    assert b.vector(0) == len(contacts["time"]) and b.vector(1) == len(hops["length"])
+    assert b.vector(8) == pytest.approx(hops["length"].mean(), rel=1e-9)
+    assert b.vector(9) == pytest.approx(hops["height"].mean(), rel=1e-9)
+    assert b.vector(2) == pytest.approx(contacts["u_in"].mean(), rel=1e-9)
+
+
+def test_histograms_are_normalised_densities(bed):
+    b = bed(f"regular diameter {D} restitution 0.7 0.4 histogram 40 300 30 4",
+            [(1.0 + 0.9 * i, 1.0) for i in range(10)],
+            drag="weight 980 0 -1 0 flow log 13.6 0.4 0.5 0.0", dt=5e-4, length=20.0)
+    b.run(4000)
+    table = np.array([[b.lmp.extract_fix("bed", 0, 2, r, c) for c in range(16)]
+                      for r in range(40)])
+    for q in range(8):
+        centres, pdf = table[:, 2 * q], table[:, 2 * q + 1]
+        width = centres[1] - centres[0]
+        assert np.sum(pdf) * width == pytest.approx(1.0, abs=1e-9), q
+
+
+# ---------------------------------------------------------------------------
+# Scripts through the runners: random bed, MPI ranks, restart, bad input, example
+
+RANDOM = """units cgs
+dimension 2
+boundary p f p
+atom_style sphere
+region box block 0 1000 -2 5 -0.25 0.25
+create_box 1 box
+fix bed all bedload/wall random 4242 diameter 0.5 restitution 0.55 0.4 rest 0.1 bedfile bed.txt
+run 0
+"""
+
+
+def test_random_bed_reproducible_identical_across_ranks_with_sigma_d_over_3(tmp_path):
+    heights = []
+    for name, nprocs in (("a", 1), ("b", 1), ("c", 2)):
+        folder = tmp_path / name
+        folder.mkdir()
+        (folder / "in.bed").write_text(RANDOM)
+        runner.run("lmp_bedload", folder / "in.bed", nprocs=nprocs)
+        heights.append(np.loadtxt(folder / "bed.txt")[:, 2])
+    assert np.array_equal(heights[0], heights[1]) and np.array_equal(heights[0], heights[2])
+    n = len(heights[0])
+    assert n == 2000
+    sigma = D / 3
+    assert abs(heights[0].mean()) < 4 * sigma / math.sqrt(n)
+    assert abs(heights[0].std(ddof=1) - sigma) < 4 * sigma / math.sqrt(2 * n)
+    other = tmp_path / "other"
+    other.mkdir()
+    (other / "in.bed").write_text(RANDOM.replace("random 4242", "random 4243"))
+    runner.run("lmp_bedload", other / "in.bed")
+    assert not np.array_equal(np.loadtxt(other / "bed.txt")[:, 2], heights[0])
+
+
+MANY = """variable nsteps index 2000
+units cgs
+dimension 2
+boundary p f p
+atom_style sphere
+atom_modify map array
+comm_modify cutoff 1.0
+region box block 0 20 -1 10 -0.25 0.25
+create_box 1 box
+create_atoms 1 single 0.3 1.0 0
+""" + "".join(f"create_atoms 1 single {0.4 + 0.5 * i:.2f} {1.0 + 0.13 * (i % 7):.2f} 0\n"
+              for i in range(1, 39)) + """set type 1 diameter 0.5
+set type 1 density 2.6
+fix fluid all bedload/drag fluid 1.0 0.01 weight 980 0 -1 0 flow log 13.6 0.4 0.5 0.0
+fix bed all bedload/wall random 77 diameter 0.5 restitution 0.55 0.4 events events.txt 500
+fix 2d all enforce2d
+timestep 5e-4
+thermo 500
+thermo_style custom step f_bed[1] f_bed[2] f_bed[9] f_bed[10] f_bed[12]
+run ${nsteps}
+write_dump all custom final.dump id x y vx vy ix f_bed[1] f_bed[2] f_bed[3] &
+    modify sort id format float %.17g
+"""
+
+
+def run_many(tmp_path, name, nprocs=1, text=MANY, which="lmp_bedload"):
+    folder = tmp_path / name
+    folder.mkdir()
+    (folder / "in.many").write_text(text)
+    runner.run(which, folder / "in.many", nprocs=nprocs)
+    return folder
+
+
+def test_one_and_two_ranks_give_the_same_events(tmp_path):
+    one = run_many(tmp_path, "np1")
+    two = run_many(tmp_path, "np2", nprocs=2)
+    events_one = (one / "events.txt").read_text()
+    assert events_one == (two / "events.txt").read_text()
+    contacts, hops = read_wall_events(one / "events.txt")
+    assert len(contacts["time"]) > 300 and len(hops["time"]) > 250
+    a, b = read_frames(one / "final.dump")[-1], read_frames(two / "final.dump")[-1]
+    np.testing.assert_array_equal(a.data, b.data)
+
+
+RESTART_FIRST = MANY.replace("run ${nsteps}", "run 1000\nwrite_restart half.restart\nrun 1000")
+RESTART_SECOND = """units cgs
+read_restart half.restart
+comm_modify cutoff 1.0
+fix fluid all bedload/drag fluid 1.0 0.01 weight 980 0 -1 0 flow log 13.6 0.4 0.5 0.0
+fix bed all bedload/wall random 77 diameter 0.5 restitution 0.55 0.4
+fix 2d all enforce2d
+timestep 5e-4
+thermo_style custom step f_bed[1] f_bed[2] f_bed[9] f_bed[10] f_bed[12]
+run 1000
+print "TOTALS $(f_bed[1]:%.0f) $(f_bed[2]:%.0f) $(f_bed[9]:%.15g)"
+write_dump all custom final.dump id x y vx vy ix f_bed[1] f_bed[2] f_bed[3] &
+    modify sort id format float %.17g
+"""
+
+
+def test_restart_keeps_hop_state_and_statistics(tmp_path):
+    whole = run_many(tmp_path, "whole", text=MANY.replace(
+        "write_dump", 'print "TOTALS $(f_bed[1]:%.0f) $(f_bed[2]:%.0f) $(f_bed[9]:%.15g)"\n'
+        "write_dump"))
+    folder = run_many(tmp_path, "parts", text=RESTART_FIRST)
+    (folder / "final.dump").unlink()
+    (folder / "in.second").write_text(RESTART_SECOND)
+    second = runner.run("lmp_bedload", folder / "in.second")
+    np.testing.assert_array_equal(read_frames(whole / "final.dump")[-1].data,
+                                  read_frames(folder / "final.dump")[-1].data)
+    whole_out = runner.run("lmp_bedload", whole / "in.many").stdout
+    totals = [line for line in whole_out.splitlines() if line.startswith("TOTALS")]
+    assert totals and totals == [line for line in second.stdout.splitlines()
+                                 if line.startswith("TOTALS")]
+
+
+WALL_HEADER = """units cgs
+dimension {dim}
+boundary p f p
+atom_style sphere
+region box block 0 10 -1 10 -0.25 0.25
+create_box 1 box
+create_atoms 1 single 5 5 0
+set type 1 diameter 0.5
+set type 1 density 2.6
+"""
+W = "fix bed all bedload/wall"
+RW = "restitution 0.7 0.4 rest 0.1"
+WALL_BAD = [
+    ("no-style", f"{W}", "needs a bed style"),
+    ("unknown-style", f"{W} wavy {RW}", "unknown bed style 'wavy'"),
+    ("random-no-seed", f"{W} random", "needs a seed"),
+    ("random-bad-seed", f"{W} random -3 diameter 0.5 {RW}", "seed must be > 0"),
+    ("e-above-1", f"{W} flat restitution 1.3 0.4", "e (tangential restitution) must be between 0 and 1, got 1.3"),
+    ("f-below-0", f"{W} flat restitution 0.7 -0.1", "f (normal restitution) must be between 0 and 1"),
+    ("no-restitution", f"{W} flat rest 0.1", "give the restitution coefficients"),
+    ("restitution-missing", f"{W} flat restitution 0.7", "needs 2 value(s)"),
+    ("diameter-zero", f"{W} regular diameter 0 {RW}", "needs d_b > 0"),
+    ("regular-no-diameter", f"{W} regular {RW}", "needs keyword 'diameter d_b'"),
+    ("bed-above-box", f"{W} flat plane 12 {RW}", "is not below the top of the box"),
+    ("bed-below-box", f"{W} flat plane -3 {RW}", "is below the bottom of the box"),
+    ("not-whole-spacings", f"{W} regular diameter 0.3 {RW}", "whole number of bed grain diameters"),
+    ("sigma-not-random", f"{W} regular diameter 0.5 sigma 0.1 {RW}", "applies to bed style random only"),
+    ("sigma-negative", f"{W} random 5 diameter 0.5 sigma -1 {RW}", "needs a value >= 0"),
+    ("rest-negative", f"{W} flat restitution 0.7 0.4 rest -1", "needs a speed >= 0 or auto"),
+    ("rest-auto-no-weight", f"{W} flat restitution 0.7 0.4\nrun 0", "'rest auto' needs a fix bedload/drag with weight on"),
+    ("maxcontacts", f"{W} flat {RW} maxcontacts 0", "needs a value >= 1"),
+    ("histogram-bins", f"{W} flat {RW} histogram 0 1 1 1", "needs nbins >= 1"),
+    ("histogram-range", f"{W} flat {RW} histogram 10 -1 1 1", "needs vmax, lmax, hmax > 0"),
+    ("events-every", f"{W} flat {RW} events ev.txt 0", "needs every >= 1"),
+    ("coeffs-missing-name", f"{W} flat coeffs {runner.REPO}/potentials/bedload_wall.coeffs wavy",
+     "no coefficient set 'wavy'"),
+    ("unknown-keyword", f"{W} flat {RW} friction 0.3", "unknown keyword 'friction'"),
+]
+
+
+@pytest.mark.parametrize("case", WALL_BAD, ids=[c[0] for c in WALL_BAD])
+def test_wall_bad_input_is_a_clear_error(tmp_path, lammps_runner, case):
+    _, body, fragment = case
+    path = tmp_path / "in.bad"
+    path.write_text(WALL_HEADER.format(dim=2) + body + "\nrun 0\n")
+    proc = runner.run(lammps_runner, path, check=False, timeout=60)
+    error = runner.lammps_error(proc.stdout)
+    assert proc.returncode != 0 and error and fragment in error, proc.stdout[-1500:]
+
+
+def test_wall_2d_only_bed_in_3d_is_an_error(tmp_path, lammps_runner):
+    path = tmp_path / "in.bad"
+    path.write_text(WALL_HEADER.format(dim=3).replace("-0.25 0.25", "0 10")
+                    + f"{W} regular diameter 0.5 {RW}\nrun 0\n")
+    proc = runner.run(lammps_runner, path, check=False, timeout=60)
+    error = runner.lammps_error(proc.stdout)
+    assert error and "is 2d only" in error
+
+
+def test_flat_bed_works_in_3d(bed, tmp_path):
+    lmp = bedload.lammps(cmdargs=["-log", "none", "-screen", "none", "-nocite"])
+    lmp.commands_string("""units cgs
+boundary p f p
+atom_style sphere
+region box block 0 10 -1 10 0 10
+create_box 1 box
+create_atoms 1 single 5 3 5
+set type 1 diameter 0.5
+set type 1 density 2.6
+velocity all set 10 0 5
+fix fluid all bedload/drag fluid 1.0 0.01 weight 980 0 -1 0
+fix bed all bedload/wall flat plane 0.0 restitution 0.7 0.4
+timestep 1e-3
+run 3000 post no""")
+    x = np.array(lmp.numpy.extract_atom("x")[:1])
+    assert x[0, 1] == pytest.approx(0.25, abs=1e-12)
+    lmp.close()
+
+
+EXAMPLE = runner.REPO / "examples" / "wall" / "in.wall"
+
+
+def test_wall_example_through_every_runner(lammps_runner):
+    proc = runner.run(lammps_runner, EXAMPLE, variables={"t_end": 5.0})
+    lines = [line for line in proc.stdout.splitlines() if line.startswith("BEDLOAD wall")]
+    assert len(lines) == 4 and "hops" in lines[0]
+    if lammps_runner != "lmp_bedload":
+        reference = runner.run("lmp_bedload", EXAMPLE, variables={"t_end": 5.0}).stdout
+        assert lines == [line for line in reference.splitlines()
+                         if line.startswith("BEDLOAD wall")]
