@@ -3,7 +3,7 @@
 # idempotent: it installs the Debian packages it needs (root only for apt-get), fetches
 # Debian's LAMMPS source, configures and builds with CMake, then runs.
 #
-#   ./bedload.sh run     the main job (for now: the drag example, with its result)
+#   ./bedload.sh run     the main job (for now: the drag and wall examples, with results)
 #   ./bedload.sh test    the whole test suite: C++ unit tests (CTest) and pytest, through
 #                        lmp_bedload, `plugin load` (builds LAMMPS with PLUGIN) and an
 #                        in-tree LAMMPS build
@@ -28,6 +28,12 @@ run_main_job() {
   cd "$repo/examples/drag"
   "$build/lmp_bedload" -in in.drag -log log.drag -screen none
   grep '^BEDLOAD' log.drag
+  echo "== BEDLOAD: wall example (examples/wall/in.wall), Table 1 runs 1, 3, 5"
+  cd "$repo/examples/wall"
+  for run in 1 3 5; do
+    "$build/lmp_bedload" -in in.wall -var bl_run "$run" -log "log.wall.$run" -screen none
+    grep '^BEDLOAD' "log.wall.$run"
+  done
 }
 
 run_tests() {
