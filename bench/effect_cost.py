@@ -20,7 +20,7 @@ STEPS = int(sys.argv[2]) if len(sys.argv) > 2 else 50
 
 SETUP = """units cgs
 dimension 2
-boundary p f p
+boundary p p p
 atom_style sphere
 region box block 0 {L} -1 {L} -0.25 0.25
 create_box 1 box

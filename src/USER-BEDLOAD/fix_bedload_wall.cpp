@@ -38,7 +38,7 @@ FixBedloadWall::FixBedloadWall(LAMMPS *lmp, int narg, char **arg) :
     rho_fluid(0.0), added_mass_coeff(0.0), nbins(50), vmax(0.0), lmax(0.0), hmax(0.0),
     vmax_set(false), lmax_set(false), hmax_set(false), state(nullptr), nmax_state(0), sums{},
     step_contacts(0), step_projected(0), step_max_contacts(0), reduced_sums{}, reduced_step{},
-    reduced_at(-1), events_every(100), events_fp(nullptr)
+    reduced_at(-1), clock(0.0), events_every(100), events_fp(nullptr)
 {
   if (!atom->radius_flag || !atom->rmass_flag)
     error->all(FLERR,
@@ -453,17 +453,13 @@ template <class BED> void FixBedloadWall::resolve_contacts(const BED &bed)
     Vec3 x1(x[i][0], x[i][1], x[i][2]);
     Vec3 vh(v[i][0], v[i][1], v[i][2]);
     const Vec3 delta = 2.0 * (vh - v0);
-    const double threshold = rest_threshold(i);
     int contacts = 0;
 
     if (s_i[COL_STATE] == STATE_RESTING) {
       // carried along the bed surface; lifts off when its free motion leaves it
       const BEDLOAD::BedTouch touch = bed.settle(x1, r);
       if (touch.count == 0) {
-        s_i[COL_STATE] = STATE_HOPPING;
-        s_i[COL_HOP_X] = unwrapped_x(i, x0[0]);
-        s_i[COL_HOP_TIME] = t_start;
-        s_i[COL_HOP_MAX] = x1[1] - plane;
+        start_hop(i, x0[0], t_start, x1[1]);
       } else {
         x1 = touch.position;
         int hit = 0;    // the bed grain it runs into fastest
@@ -471,15 +467,12 @@ template <class BED> void FixBedloadWall::resolve_contacts(const BED &bed)
           if (vh.dot(touch.normals[k]) < vh.dot(touch.normals[hit])) hit = k;
         const Vec3 &n = touch.normals[hit];
         const double vn = vh.dot(n);
-        if (vn < 0.0 && coeff_f * -vn >= threshold) {
+        if (vn < 0.0 && coeff_f * -vn >= rest_threshold(i)) {
           // runs into a bed grain fast enough to bounce off it
           const Vec3 v_out = BEDLOAD::rebound(vh, n, coeff_e, coeff_f);
           const double time = t_start + dt;
           record_contact(i, time, x1, n, vh, v_out);
-          s_i[COL_STATE] = STATE_HOPPING;
-          s_i[COL_HOP_X] = unwrapped_x(i, x1[0]);
-          s_i[COL_HOP_TIME] = time;
-          s_i[COL_HOP_MAX] = x1[1] - plane;
+          start_hop(i, x1[0], time, x1[1]);
           vh = v_out;
           contacts = 1;
         } else {
@@ -512,17 +505,14 @@ template <class BED> void FixBedloadWall::resolve_contacts(const BED &bed)
         }
         xa = xc;
         s_a = s;
-        if (vn >= 0.0 || coeff_f * -vn < threshold) {
+        if (vn >= 0.0 || coeff_f * -vn < rest_threshold(i)) {
           // too slow to leave the bed: from now on carried along its surface
           s_i[COL_STATE] = STATE_RESTING;
           wa = w_out - w_out.dot(n) * n;
           xb = xa + dt * (1.0 - s_a) * wa;
           break;
         }
-        s_i[COL_STATE] = STATE_HOPPING;
-        s_i[COL_HOP_X] = unwrapped_x(i, xc[0]);
-        s_i[COL_HOP_TIME] = time;
-        s_i[COL_HOP_MAX] = xc[1] - plane;
+        start_hop(i, xc[0], time, xc[1]);
         wa = w_out;
         xb = xa + dt * (1.0 - s_a) * (wa + 0.5 * (1.0 - s_a) * delta);
       }
@@ -612,6 +602,15 @@ void FixBedloadWall::record_contact(int i, double time, const Vec3 &at, const Ve
                                     angle_in,
                                     angle_out};
   event_buffer.insert(event_buffer.end(), row, row + kEventFields);
+}
+
+// grain i leaves the bed at x (wrapped), time on the fix's clock, centre height y
+void FixBedloadWall::start_hop(int i, double x, double time, double y)
+{
+  state[i][COL_STATE] = STATE_HOPPING;
+  state[i][COL_HOP_X] = unwrapped_x(i, x);
+  state[i][COL_HOP_TIME] = time;
+  state[i][COL_HOP_MAX] = y - plane;
 }
 
 void FixBedloadWall::record_hop(int i, double time, double x_end)

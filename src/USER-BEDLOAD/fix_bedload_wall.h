@@ -148,6 +148,7 @@ class FixBedloadWall : public Fix {
   void record_contact(int i, double time, const BEDLOAD::Vec3 &at, const BEDLOAD::Vec3 &normal,
                       const BEDLOAD::Vec3 &v_in, const BEDLOAD::Vec3 &v_out);
   void record_hop(int i, double time, double x_end);
+  void start_hop(int i, double x, double time, double y);
   void add_sample(int quantity, double value, double low, double high);
   void reduce();
   void flush_events();
