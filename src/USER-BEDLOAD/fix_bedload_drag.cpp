@@ -7,7 +7,7 @@
 #include "fix_bedload_drag.h"
 
 #include "atom.h"
-#include "citeme.h"
+#include "bedload_common.h"
 #include "comm.h"
 #include "domain.h"
 #include "error.h"
@@ -26,15 +26,6 @@
 using namespace LAMMPS_NS;
 using namespace FixConst;
 using BEDLOAD::Vec3;
-
-static const char cite_bedload[] =
-    "BEDLOAD package (Gotoh, Tsujimoto & Nakagawa model):\n\n"
-    "@Article{Gotoh94,\n"
-    " author = {H. Gotoh and T. Tsujimoto and H. Nakagawa},\n"
-    " title = {Role of inter-particle collision in bed-load transport},\n"
-    " journal = {Proc. JSCE (J. Hydraulic, Coastal and Environmental Eng.)},\n"
-    " year = 1994\n"
-    "}\n\n";
 
 namespace {
 int axis_index(const char *name)
@@ -57,13 +48,8 @@ FixBedloadDrag::FixBedloadDrag(LAMMPS *lmp, int narg, char **arg) :
     nmax_state(0), force_local{0, 0, 0, 0, 0, 0}, force_total{0, 0, 0, 0, 0, 0},
     force_reduced(false)
 {
-  if (lmp->citeme) lmp->citeme->add(cite_bedload);
-
-  if (!atom->radius_flag || !atom->rmass_flag)
-    error->all(FLERR,
-               "fix bedload/drag requires per-atom radius and mass (atom_style sphere), "
-               "atom_style {} has none",
-               atom->atom_style);
+  BEDLOAD::cite_model(lmp);
+  BEDLOAD::require_sphere_grains(lmp, "fix bedload/drag");
 
   parse_args(narg, arg);
 

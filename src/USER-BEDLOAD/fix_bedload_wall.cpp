@@ -7,6 +7,7 @@
 #include "fix_bedload_wall.h"
 
 #include "atom.h"
+#include "bedload_common.h"
 #include "comm.h"
 #include "domain.h"
 #include "error.h"
@@ -40,11 +41,8 @@ FixBedloadWall::FixBedloadWall(LAMMPS *lmp, int narg, char **arg) :
     step_contacts(0), step_projected(0), step_max_contacts(0), reduced_sums{}, reduced_step{},
     reduced_at(-1), clock(0.0), events_every(100), events_fp(nullptr)
 {
-  if (!atom->radius_flag || !atom->rmass_flag)
-    error->all(FLERR,
-               "fix bedload/wall requires per-atom radius and mass (atom_style sphere), "
-               "atom_style {} has none",
-               atom->atom_style);
+  BEDLOAD::cite_model(lmp);
+  BEDLOAD::require_sphere_grains(lmp, "fix bedload/wall");
   if (domain->triclinic) error->all(FLERR, "fix bedload/wall requires an orthogonal box");
 
   parse_args(narg, arg);

@@ -25,7 +25,59 @@ NU = 0.01          # cm^2/s
 G = 980.0          # cm/s^2
 
 
-class Scene:
+def sorted_by_id(lmp, values):
+    """Rows of a per-atom array in atom id order (single rank)."""
+    n = lmp.get_natoms()
+    order = np.argsort(np.array(lmp.numpy.extract_atom("id")[:n]))
+    return np.array(values[:n])[order]
+
+
+def positions_velocities(lmp):
+    """(x, v) as (n, 3) arrays sorted by atom id."""
+    return (sorted_by_id(lmp, lmp.numpy.extract_atom("x")),
+            sorted_by_id(lmp, lmp.numpy.extract_atom("v")))
+
+
+def expect_lammps_error(which, script, fragment):
+    """Run `script` with runner `which`; it must stop with an ERROR line holding `fragment`."""
+    proc = runner.run(which, script, check=False, timeout=60)
+    error = runner.lammps_error(proc.stdout + proc.stderr)
+    assert proc.returncode != 0 and error is not None and fragment in error, proc.stdout[-2000:]
+    return error
+
+
+class LammpsScene:
+    """What every in-process test scene does: run steps, read the grains, close."""
+
+    lmp = None
+
+    def run(self, steps):
+        self.lmp.command(f"run {steps} pre no post no")
+        return self
+
+    def state(self):
+        """(x, v) as (n, 3) arrays sorted by atom id."""
+        return positions_velocities(self.lmp)
+
+    def close(self):
+        self.lmp.close()
+
+
+def closing_factory(cls):
+    """A pytest fixture body: yields cls(...) makers and closes what they made."""
+    made = []
+
+    def make(*args, **kwargs):
+        obj = cls(*args, **kwargs)
+        made.append(obj)
+        return obj
+
+    yield make
+    for obj in made:
+        obj.close()
+
+
+class Scene(LammpsScene):
     """A LAMMPS instance holding grains in a periodic box, driven by fix bedload/drag."""
 
     def __init__(self, fix_args, grains, diameter=D, sigma_rel=SIGMA_REL, dt=1e-3,
@@ -55,48 +107,20 @@ class Scene:
         commands += [f"timestep {dt}", extra, "run 0 post no"]
         self.lmp.commands_string("\n".join(commands))
 
-    def run(self, steps):
-        self.lmp.command(f"run {steps} pre no post no")
-        return self
-
-    def state(self):
-        """(x, v) as (n, 3) arrays sorted by atom id."""
-        n = self.lmp.get_natoms()
-        ids = np.array(self.lmp.numpy.extract_atom("id")[:n])
-        order = np.argsort(ids)
-        x = np.array(self.lmp.numpy.extract_atom("x")[:n])[order]
-        v = np.array(self.lmp.numpy.extract_atom("v")[:n])[order]
-        return x, v
-
     def fix_vector(self, index):
         return self.lmp.extract_fix("fluid", 0, 1, index)
 
     def fix_peratom(self):
         """fix bedload/drag per-atom array (Ux, Uy, Uz, Re), sorted by atom id."""
-        n = self.lmp.get_natoms()
-        ids = np.array(self.lmp.numpy.extract_atom("id")[:n])
-        return np.array(self.lmp.numpy.extract_fix("fluid", 1, 2)[:n])[np.argsort(ids)]
+        return sorted_by_id(self.lmp, self.lmp.numpy.extract_fix("fluid", 1, 2))
 
     def time(self):
         return self.lmp.get_thermo("time")
 
-    def close(self):
-        self.lmp.close()
-
-
 @pytest.fixture
 def scene():
     """Factory: scene(fix_args, grains, ...) -> Scene; closed after the test."""
-    made = []
-
-    def make(*args, **kwargs):
-        s = Scene(*args, **kwargs)
-        made.append(s)
-        return s
-
-    yield make
-    for s in made:
-        s.close()
+    yield from closing_factory(Scene)
 
 
 def runners_available():

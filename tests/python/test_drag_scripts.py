@@ -8,6 +8,7 @@ import pytest
 
 from bedload import runner
 from bedload.dump import read_frames
+from conftest import expect_lammps_error
 
 HEADER = """units cgs
 dimension {dim}
@@ -71,26 +72,18 @@ BAD_INPUT = [
 @pytest.mark.parametrize("case", BAD_INPUT, ids=[c[0] for c in BAD_INPUT])
 def test_bad_input_is_a_clear_error(tmp_path, lammps_runner, case):
     _, body, fragment = case
-    proc = runner.run(lammps_runner, script(tmp_path, body + "\nrun 0\n"), check=False,
-                      timeout=60)
-    error = runner.lammps_error(proc.stdout + proc.stderr)
-    assert proc.returncode != 0
-    assert error is not None and fragment in error, proc.stdout[-2000:]
+    error = expect_lammps_error(lammps_runner, script(tmp_path, body + "\nrun 0\n"), fragment)
     assert error.startswith("ERROR: fix bedload/drag") or "Expected floating" in error
 
 
 def test_atom_style_without_radius_is_an_error(tmp_path, lammps_runner):
-    proc = runner.run(lammps_runner, script(tmp_path, f"{FIX} fluid 1 0.01\n", style="atomic"),
-                      check=False, timeout=60)
-    error = runner.lammps_error(proc.stdout)
-    assert error and "requires per-atom radius and mass (atom_style sphere)" in error
+    expect_lammps_error(lammps_runner, script(tmp_path, f"{FIX} fluid 1 0.01\n", style="atomic"),
+                        "requires per-atom radius and mass (atom_style sphere)")
 
 
 def test_point_particle_is_an_error(tmp_path, lammps_runner):
     body = f"set type 1 diameter 0.0\n{FIX} fluid 1 0.01\nrun 0\n"
-    proc = runner.run(lammps_runner, script(tmp_path, body), check=False, timeout=60)
-    error = runner.lammps_error(proc.stdout)
-    assert error and "needs radius > 0 and mass > 0" in error
+    expect_lammps_error(lammps_runner, script(tmp_path, body), "needs radius > 0 and mass > 0")
 
 
 # ---------------------------------------------------------------------------

@@ -12,6 +12,7 @@ import bedload
 from bedload import runner
 from bedload.dump import read_frames
 from bedload.events import read_wall_events
+from conftest import LammpsScene, closing_factory, expect_lammps_error, sorted_by_id
 
 D = 0.5
 G_EFF = 980.0 * (2.6 - 1.0) / (2.6 + 0.5)    # submerged weight over inertial mass (cm/s^2)
@@ -20,7 +21,7 @@ RTOL_EXACT = 1e-12      # straight-line motion: contacts and rebounds are exact
 RTOL_HOPS = 1e-4        # hop statistics under gravity against the closed form at dt = 1e-4 s
 
 
-class Bed:
+class Bed(LammpsScene):
     """In-process LAMMPS: grains over a bed, fix bedload/drag + fix bedload/wall."""
 
     def __init__(self, tmp_path, wall, grains, drag="weight 980 0 -1 0", dt=1e-3,
@@ -43,45 +44,19 @@ class Bed:
                      "fix 2d all enforce2d", f"timestep {dt}", "run 0 post no"]
         self.lmp.commands_string("\n".join(commands))
 
-    def run(self, steps):
-        self.lmp.command(f"run {steps} pre no post no")
-        return self
-
-    def state(self):
-        n = self.lmp.get_natoms()
-        order = np.argsort(np.array(self.lmp.numpy.extract_atom("id")[:n]))
-        x = np.array(self.lmp.numpy.extract_atom("x")[:n])[order]
-        v = np.array(self.lmp.numpy.extract_atom("v")[:n])[order]
-        return x, v
-
     def vector(self, index):
         return self.lmp.extract_fix("bed", 0, 1, index)
 
     def peratom(self):
-        n = self.lmp.get_natoms()
-        order = np.argsort(np.array(self.lmp.numpy.extract_atom("id")[:n]))
-        return np.array(self.lmp.numpy.extract_fix("bed", 1, 2)[:n])[order]
+        return sorted_by_id(self.lmp, self.lmp.numpy.extract_fix("bed", 1, 2))
 
     def events(self):
         self.lmp.command("run 0 post no")    # post_run flushes the buffer
         return read_wall_events(self.events_path)
 
-    def close(self):
-        self.lmp.close()
-
-
 @pytest.fixture
 def bed(tmp_path):
-    made = []
-
-    def make(*args, **kwargs):
-        b = Bed(tmp_path, *args, **kwargs)
-        made.append(b)
-        return b
-
-    yield make
-    for b in made:
-        b.close()
+    yield from closing_factory(lambda *args, **kwargs: Bed(tmp_path, *args, **kwargs))
 
 
 def free(e, f, style="flat"):
@@ -430,18 +405,14 @@ def test_wall_bad_input_is_a_clear_error(tmp_path, lammps_runner, case):
     _, body, fragment = case
     path = tmp_path / "in.bad"
     path.write_text(WALL_HEADER.format(dim=2) + body + "\nrun 0\n")
-    proc = runner.run(lammps_runner, path, check=False, timeout=60)
-    error = runner.lammps_error(proc.stdout)
-    assert proc.returncode != 0 and error and fragment in error, proc.stdout[-1500:]
+    expect_lammps_error(lammps_runner, path, fragment)
 
 
 def test_wall_2d_only_bed_in_3d_is_an_error(tmp_path, lammps_runner):
     path = tmp_path / "in.bad"
     path.write_text(WALL_HEADER.format(dim=3).replace("-0.25 0.25", "0 10")
                     + f"{W} regular diameter 0.5 {RW}\nrun 0\n")
-    proc = runner.run(lammps_runner, path, check=False, timeout=60)
-    error = runner.lammps_error(proc.stdout)
-    assert error and "is 2d only" in error
+    expect_lammps_error(lammps_runner, path, "is 2d only")
 
 
 def test_flat_bed_works_in_3d(bed, tmp_path):
