@@ -33,7 +33,11 @@
 // then are not supported.
 #define BEDLOAD_LAMMPS_NEW_API (BEDLOAD_LAMMPS_VERSION >= 20220623)
 
+#include "comm.h"
 #include "modify.h"
+#include "neigh_request.h"
+#include "neighbor.h"
+#include "pair.h"
 
 #include <string>
 
@@ -47,6 +51,31 @@ inline LAMMPS_NS::Fix *find_fix_by_id(LAMMPS_NS::Modify *modify, const std::stri
 #else
   const int index = modify->find_fix(id);
   return index < 0 ? nullptr : modify->fix[index];
+#endif
+}
+
+// A full neighbor list (every local atom sees all its neighbours, ghosts included);
+// instance is the pair's instance_me (used by the old API only).
+inline void request_full_neighbor_list(LAMMPS_NS::Neighbor *neighbor, LAMMPS_NS::Pair *pair,
+                                       int instance)
+{
+#if BEDLOAD_LAMMPS_NEW_API
+  (void) instance;
+  neighbor->add_request(pair, LAMMPS_NS::NeighConst::REQ_FULL);
+#else
+  const int request = neighbor->request(pair, instance);
+  neighbor->requests[request]->half = 0;
+  neighbor->requests[request]->full = 1;
+#endif
+}
+
+// Forward communication of a pair style's per-atom data to the ghost atoms.
+inline void forward_comm(LAMMPS_NS::Comm *comm, LAMMPS_NS::Pair *pair)
+{
+#if BEDLOAD_LAMMPS_NEW_API
+  comm->forward_comm(pair);
+#else
+  comm->forward_comm_pair(pair);
 #endif
 }
 

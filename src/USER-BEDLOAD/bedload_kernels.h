@@ -177,6 +177,35 @@ inline double swept_plane_contact(double height0, double height1, double surface
   return (height0 - surface) / (height0 - height1);
 }
 
+// ---------------------------------------------------------------------
+// Grain-grain collision (MODEL.md Eqs. 4-6, vector form): with w = v1 - v2 split along the
+// unit normal n (from grain 2 to grain 1) and the contact plane, f_p reverses and reduces
+// the normal part of w, e_p keeps the tangential part. Grain 1 takes the share m2/(m1+m2)
+// of the change, grain 2 the share m1/(m1+m2): momentum is conserved exactly.
+// Returns the change of v1; v2 changes by -(m1/m2) times it.
+// ---------------------------------------------------------------------
+
+inline Vec3 collision_dv1(const Vec3 &w, const Vec3 &n, double m1, double m2, double e_p,
+                          double f_p)
+{
+  const double wn = w.dot(n);
+  const Vec3 wt = w - wn * n;
+  return -(m2 / (m1 + m2)) * ((1.0 + f_p) * wn * n + (1.0 - e_p) * wt);
+}
+
+// The paper's 4x4 matrix for equal grains (Eq. 4), phi the inclination of the contact
+// plane, phi = atan(-(x1 - x2)/(y1 - y2)); used to check collision_dv1().
+inline Eigen::Matrix4d collision_matrix(double phi, double e_p, double f_p)
+{
+  const double c2 = std::cos(phi) * std::cos(phi), s2 = std::sin(phi) * std::sin(phi);
+  const double xi1 = (1 + e_p) * c2 + (1 - f_p) * s2, xi2 = (1 - e_p) * c2 + (1 + f_p) * s2;
+  const double xi3 = (1 + e_p) * s2 + (1 - f_p) * c2, xi4 = (1 - e_p) * s2 + (1 + f_p) * c2;
+  const double lam = (e_p + f_p) * std::cos(phi) * std::sin(phi);
+  Eigen::Matrix4d m;
+  m << xi1, lam, xi2, -lam, lam, xi3, -lam, xi4, xi2, -lam, xi1, lam, -lam, xi4, lam, xi3;
+  return 0.5 * m;
+}
+
 }    // namespace BEDLOAD
 
 #endif

@@ -694,6 +694,29 @@ template <class BED> void FixBedloadWall::hold_resting(const BED &bed)
   }
 }
 
+bool FixBedloadWall::keep_off_bed(int i)
+{
+  if (!(atom->mask[i] & groupbit)) return false;
+  return bed_style == BED_FLAT ? keep_off(bed_plane, i) : keep_off(bed_row, i);
+}
+
+template <class BED> bool FixBedloadWall::keep_off(const BED &bed, int i)
+{
+  double **x = atom->x;
+  double **v = atom->v;
+  const Vec3 position(x[i][0], x[i][1], x[i][2]);
+  const BEDLOAD::BedTouch touch = bed.settle(position, atom->radius[i]);
+  if (touch.count == 0) return false;
+  const Vec3 velocity(v[i][0], v[i][1], v[i][2]);
+  const Vec3 held = BEDLOAD::without_inward_velocity(velocity, touch);
+  if (touch.position == position && held == velocity) return false;
+  for (int k = 0; k < 3; k++) {
+    x[i][k] = touch.position[k];
+    v[i][k] = held[k];
+  }
+  return true;
+}
+
 void FixBedloadWall::post_run()
 {
   if (!events_path.empty()) flush_events();

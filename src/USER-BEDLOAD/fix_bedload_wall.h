@@ -76,6 +76,10 @@ class FixBedloadWall : public Fix {
   int maxsize_restart() override;
   double memory_usage() override;
 
+  // for pair bedload/restitution: a grain of the group pushed into the bed by a collision
+  // is put back on its surface without velocity into it; true if it was moved or slowed
+  bool keep_off_bed(int i);
+
  private:
   // bed
   int bed_style;
@@ -144,6 +148,7 @@ class FixBedloadWall : public Fix {
   void save_start_of_step();
   template <class BED> void resolve_contacts(const BED &bed);
   template <class BED> void hold_resting(const BED &bed);
+  template <class BED> bool keep_off(const BED &bed, int i);
   double rest_threshold(int i) const;
   void record_contact(int i, double time, const BEDLOAD::Vec3 &at, const BEDLOAD::Vec3 &normal,
                       const BEDLOAD::Vec3 &v_in, const BEDLOAD::Vec3 &v_out);

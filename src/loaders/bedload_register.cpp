@@ -5,6 +5,7 @@
 #include "bedload_register.h"
 
 #include "bedload_style_headers.h"
+#include "force.h"
 #include "lammps.h"
 #include "modify.h"
 
@@ -15,21 +16,30 @@ template <class T> Fix *fix_creator(LAMMPS *lmp, int narg, char **arg)
 {
   return new T(lmp, narg, arg);
 }
+
+template <class T> Pair *pair_creator(LAMMPS *lmp)
+{
+  return new T(lmp);
+}
 }    // namespace
 
 #define BEDLOAD_FIX(name, Class, info) +1
+#define BEDLOAD_PAIR(name, Class, info) +1
 static constexpr int kStyleCount = 0
 #include "bedload_style_list.h"
     ;
 #undef BEDLOAD_FIX
+#undef BEDLOAD_PAIR
 
 namespace BEDLOAD {
 
 void register_styles(LAMMPS *lmp)
 {
 #define BEDLOAD_FIX(name, Class, info) (*lmp->modify->fix_map)[name] = &fix_creator<Class>;
+#define BEDLOAD_PAIR(name, Class, info) (*lmp->force->pair_map)[name] = &pair_creator<Class>;
 #include "bedload_style_list.h"
 #undef BEDLOAD_FIX
+#undef BEDLOAD_PAIR
 }
 
 int style_count()

@@ -5,7 +5,9 @@
 #ifndef BEDLOAD_STYLE_HEADERS_H
 #define BEDLOAD_STYLE_HEADERS_H
 
+#include "fix_bedload_collisions.h"
 #include "fix_bedload_drag.h"
 #include "fix_bedload_wall.h"
+#include "pair_bedload_restitution.h"
 
 #endif

@@ -5,6 +5,7 @@
    the FixStyle lines in their headers. Include bedload_style_headers.h first.
 
    BEDLOAD_FIX(name, Class, "one-line description")
+   BEDLOAD_PAIR(name, Class, "one-line description")
 ------------------------------------------------------------------------- */
 
 BEDLOAD_FIX("bedload/drag", FixBedloadDrag,
@@ -12,3 +13,7 @@ BEDLOAD_FIX("bedload/drag", FixBedloadDrag,
 BEDLOAD_FIX("bedload/wall", FixBedloadWall,
             "rough bed of fixed grains with the rebound matrix of Eq. 3, rest/rolling, hop "
             "statistics (MODEL.md section 2)")
+BEDLOAD_FIX("bedload/collisions", FixBedloadCollisions,
+            "grain-grain collision statistics: per-atom counts, collision height PDF, events")
+BEDLOAD_PAIR("bedload/restitution", PairBedloadRestitution,
+             "hard-sphere grain-grain collisions with restitution e_p, f_p (MODEL.md Eqs. 4-6)")

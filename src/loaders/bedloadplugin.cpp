@@ -16,6 +16,11 @@ template <class T> void *fix_creator(void *lmp, int narg, char **arg)
 {
   return new T(static_cast<LAMMPS *>(lmp), narg, arg);
 }
+
+template <class T> void *pair_creator(void *lmp)
+{
+  return new T(static_cast<LAMMPS *>(lmp));
+}
 }    // namespace
 
 extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
@@ -32,6 +37,13 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   plugin.info = description;                        \
   plugin.creator.v2 = &fix_creator<Class>;          \
   (*register_plugin)(&plugin, lmp);
+#define BEDLOAD_PAIR(style_name, Class, description) \
+  plugin.style = "pair";                             \
+  plugin.name = style_name;                          \
+  plugin.info = description;                         \
+  plugin.creator.v1 = &pair_creator<Class>;          \
+  (*register_plugin)(&plugin, lmp);
 #include "bedload_style_list.h"
 #undef BEDLOAD_FIX
+#undef BEDLOAD_PAIR
 }

@@ -96,9 +96,7 @@ TEST(BedRow, FastGrainFindsItsFirstContactAcrossSeveralSpacings)
   // no bed grain is touched earlier along the chord
   for (long k = -2; k < 12; k++) {
     const double tau = BEDLOAD::swept_sphere_contact(x0, x1, row.centre(k), d);
-    if (tau >= 0.0) {
-      EXPECT_GE(tau, contact.tau);
-    }
+    if (tau >= 0.0) { EXPECT_GE(tau, contact.tau); }
   }
   EXPECT_NEAR(contact.normal.norm(), 1.0, kRoundoff);
 }
@@ -135,4 +133,43 @@ TEST(RandomBed, ReproducibleWithStandardDeviationSigma)
   // sampling errors: mean sigma/sqrt(n), standard deviation sigma/sqrt(2n); 4 of them
   EXPECT_LT(std::fabs(mean), 4 * sigma / std::sqrt(n));
   EXPECT_LT(std::fabs(std::sqrt(var) - sigma), 4 * sigma / std::sqrt(2.0 * n));
+}
+
+TEST(Collision, VectorFormEqualsMatrixOfEq4ForEqualGrainsOverAngles)
+{
+  const double e_p = 0.8, f_p = 0.8;
+  for (int k = -80; k <= 80; k += 4) {
+    const double phi = k * M_PI / 180.0;
+    // contact plane inclined at phi: normal n = (-sin phi, cos phi) from grain 2 to grain 1
+    const Vec3 n(-std::sin(phi), std::cos(phi), 0.0);
+    const Eigen::Vector4d before(30.0, -5.0, -10.0, 12.0);    // u1 v1 u2 v2
+    const Vec3 v1(before[0], before[1], 0.0), v2(before[2], before[3], 0.0);
+    const Vec3 dv1 = BEDLOAD::collision_dv1(v1 - v2, n, 1.0, 1.0, e_p, f_p);
+    const Eigen::Vector4d expected = BEDLOAD::collision_matrix(phi, e_p, f_p) * before;
+    EXPECT_NEAR(v1[0] + dv1[0], expected[0], 1e-12) << k;
+    EXPECT_NEAR(v1[1] + dv1[1], expected[1], 1e-12) << k;
+    EXPECT_NEAR(v2[0] - dv1[0], expected[2], 1e-12) << k;
+    EXPECT_NEAR(v2[1] - dv1[1], expected[3], 1e-12) << k;
+  }
+}
+
+TEST(Collision, RestitutionRatiosMomentumAndEnergyWithUnequalMasses)
+{
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0), coeff(0.0, 1.0), mass(0.1, 10.0);
+  for (int trial = 0; trial < 2000; trial++) {
+    const double m1 = mass(rng), m2 = mass(rng), e_p = coeff(rng), f_p = coeff(rng);
+    const Vec3 v1(50 * unit(rng), 50 * unit(rng), 50 * unit(rng));
+    const Vec3 v2(50 * unit(rng), 50 * unit(rng), 50 * unit(rng));
+    const Vec3 n = Vec3(unit(rng), unit(rng), unit(rng)).normalized();
+    const Vec3 dv1 = BEDLOAD::collision_dv1(v1 - v2, n, m1, m2, e_p, f_p);
+    const Vec3 v1p = v1 + dv1, v2p = v2 - (m1 / m2) * dv1;
+    const Vec3 w = v1 - v2, wp = v1p - v2p;
+    const double wn = w.dot(n), wpn = wp.dot(n);
+    EXPECT_NEAR(wpn, -f_p * wn, 1e-11 * (1 + std::fabs(wn)));
+    EXPECT_LT((wp - wpn * n - e_p * (w - wn * n)).norm(), 1e-11 * (1 + w.norm()));
+    EXPECT_LT((m1 * v1p + m2 * v2p - m1 * v1 - m2 * v2).norm(), 1e-11 * (m1 + m2) * 50);
+    const double ke = m1 * v1.squaredNorm() + m2 * v2.squaredNorm();
+    EXPECT_LE(m1 * v1p.squaredNorm() + m2 * v2p.squaredNorm(), ke * (1 + 1e-12));
+  }
 }

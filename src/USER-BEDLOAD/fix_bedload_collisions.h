@@ -1,0 +1,78 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   BEDLOAD: Lagrangian bed-load sediment transport for LAMMPS.
+   fix bedload/collisions: statistics of the grain-grain collisions that
+   pair bedload/restitution resolves (per-atom counts, the height PDF of
+   collision points, an optional event file).
+------------------------------------------------------------------------- */
+
+#ifdef FIX_CLASS
+// clang-format off
+FixStyle(bedload/collisions,FixBedloadCollisions);
+// clang-format on
+#else
+
+#ifndef LMP_FIX_BEDLOAD_COLLISIONS_H
+#define LMP_FIX_BEDLOAD_COLLISIONS_H
+
+#include "fix.h"
+
+#include "bedload_kernels.h"
+
+#include <cstdio>
+#include <string>
+#include <vector>
+
+namespace LAMMPS_NS {
+
+class FixBedloadCollisions : public Fix {
+ public:
+  FixBedloadCollisions(class LAMMPS *, int, char **);
+  ~FixBedloadCollisions() override;
+  int setmask() override;
+  void init() override;
+  void end_of_step() override;
+  void post_run() override;
+  double compute_scalar() override;
+  double compute_array(int, int) override;
+  void write_restart(FILE *) override;
+  void restart(char *) override;
+  void grow_arrays(int) override;
+  void copy_arrays(int, int, int) override;
+  void set_arrays(int) override;
+  int pack_exchange(int, double *) override;
+  int unpack_exchange(int, double *) override;
+  int pack_restart(int, double *) override;
+  void unpack_restart(int, int) override;
+  int size_restart(int) override;
+  int maxsize_restart() override;
+  double memory_usage() override;
+
+  // called by pair bedload/restitution: count a collision of local grain i
+  void count(int i);
+  // called once per collision (by the rank of the lower atom ID): grains a and b collide at
+  // fraction tau of the step, normal n from b to a, velocity changes dva and dvb
+  void record(int a, int b, double tau, const BEDLOAD::Vec3 &n, const BEDLOAD::Vec3 &dva,
+              const BEDLOAD::Vec3 &dvb);
+
+ private:
+  int nbins;
+  double ylo, yhi;
+  bool range_set;
+  std::vector<double> histogram, reduced_histogram;
+  double recorded, reduced_recorded;
+  bigint reduced_at;
+  double *counts;
+  int nmax_counts;
+  std::string events_path;
+  int events_every;
+  FILE *events_fp;
+  std::vector<double> event_buffer;
+
+  void reduce();
+  void flush_events();
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
+#endif

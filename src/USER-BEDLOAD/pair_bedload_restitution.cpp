@@ -1,0 +1,560 @@
+/* ----------------------------------------------------------------------
+   BEDLOAD: Lagrangian bed-load sediment transport for LAMMPS.
+   pair bedload/restitution: hard-sphere collisions (MODEL.md Eqs. 4-6).
+
+   Method (see doc/pair_bedload_restitution.rst): after the grains moved,
+   collisions of the step are resolved in rounds. In a round every grain
+   finds its earliest event (a collision, found by interpolating back along
+   the pair's straight relative path to contact, or a push-apart of a pair
+   left overlapping); pairs whose two grains name each other are resolved
+   at once, as exact binary collisions. They are disjoint, so the result does
+   not depend on the order of the neighbor list or on the number of ranks,
+   and kinetic energy never grows. Rounds stop when nothing is left to do,
+   or after `rounds` rounds (bounded work per step).
+------------------------------------------------------------------------- */
+
+#include "pair_bedload_restitution.h"
+
+#include "atom.h"
+#include "bedload_common.h"
+#include "bedload_compat.h"
+#include "comm.h"
+#include "domain.h"
+#include "error.h"
+#include "fix_bedload_collisions.h"
+#include "fix_bedload_wall.h"
+#include "force.h"
+#include "memory.h"
+#include "modify.h"
+#include "neigh_list.h"
+#include "neighbor.h"
+#include "update.h"
+#include "utils.h"
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <vector>
+
+using namespace LAMMPS_NS;
+using BEDLOAD::Vec3;
+
+namespace {
+enum { COMM_STATE, COMM_BEST };
+constexpr double kNoEvent = std::numeric_limits<double>::infinity();
+constexpr double kSeparateKey = 2.0;    // push-aparts come after every collision
+}    // namespace
+
+/* ---------------------------------------------------------------------- */
+
+PairBedloadRestitution::PairBedloadRestitution(LAMMPS *lmp) :
+    Pair(lmp), e_p(nullptr), f_p(nullptr), cut(nullptr), maxrad(nullptr), max_rounds(100),
+    overlap_tolerance(0.01), path_start(nullptr), best_tau(nullptr), best_partner(nullptr),
+    best_index(nullptr), nmax_work(0), total_collisions(0.0), comm_mode(COMM_STATE),
+    inertia_rho(0.0), inertia_cm(0.0), wall(nullptr), stats(nullptr)
+{
+  BEDLOAD::cite_model(lmp);
+  single_enable = 0;
+  restartinfo = 1;
+  no_virial_fdotr_compute = 1;
+  comm_forward = 7;
+  nextra = 5;
+  pvector = new double[nextra];
+  for (int k = 0; k < nextra; k++) pvector[k] = 0.0;
+}
+
+PairBedloadRestitution::~PairBedloadRestitution()
+{
+  delete[] pvector;
+  memory->destroy(path_start);
+  memory->destroy(best_tau);
+  memory->destroy(best_partner);
+  memory->destroy(best_index);
+  if (allocated) {
+    memory->destroy(setflag);
+    memory->destroy(cutsq);
+    memory->destroy(e_p);
+    memory->destroy(f_p);
+    memory->destroy(cut);
+    delete[] maxrad;
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairBedloadRestitution::allocate()
+{
+  allocated = 1;
+  const int n = atom->ntypes;
+  memory->create(setflag, n + 1, n + 1, "pair:setflag");
+  for (int i = 1; i <= n; i++)
+    for (int j = i; j <= n; j++) setflag[i][j] = 0;
+  memory->create(cutsq, n + 1, n + 1, "pair:cutsq");
+  memory->create(e_p, n + 1, n + 1, "pair:e_p");
+  memory->create(f_p, n + 1, n + 1, "pair:f_p");
+  memory->create(cut, n + 1, n + 1, "pair:cut");
+  maxrad = new double[n + 1];
+}
+
+/* ----------------------------------------------------------------------
+   pair_style bedload/restitution [rounds N] [tolerance t]
+------------------------------------------------------------------------- */
+
+void PairBedloadRestitution::settings(int narg, char **arg)
+{
+  int iarg = 0;
+  while (iarg < narg) {
+    if (strcmp(arg[iarg], "rounds") == 0) {
+      if (iarg + 1 >= narg)
+        error->all(FLERR, "pair bedload/restitution: keyword 'rounds' needs a value");
+      max_rounds = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
+      if (max_rounds < 1)
+        error->all(FLERR, "pair bedload/restitution: keyword 'rounds' needs N >= 1, got {}",
+                   max_rounds);
+      iarg += 2;
+    } else if (strcmp(arg[iarg], "tolerance") == 0) {
+      if (iarg + 1 >= narg)
+        error->all(FLERR, "pair bedload/restitution: keyword 'tolerance' needs a value");
+      overlap_tolerance = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (overlap_tolerance < 0.0 || overlap_tolerance >= 0.5)
+        error->all(FLERR,
+                   "pair bedload/restitution: keyword 'tolerance' needs 0 <= t < 0.5 (a "
+                   "fraction of r_i + r_j), got {}",
+                   overlap_tolerance);
+      iarg += 2;
+    } else {
+      error->all(FLERR, "pair bedload/restitution: unknown keyword '{}' (valid: rounds, tolerance)",
+                 arg[iarg]);
+    }
+  }
+}
+
+/* ----------------------------------------------------------------------
+   pair_coeff I J e_p f_p
+------------------------------------------------------------------------- */
+
+void PairBedloadRestitution::coeff(int narg, char **arg)
+{
+  if (narg != 4)
+    error->all(FLERR, "pair_coeff for pair bedload/restitution needs I J e_p f_p, got {} values",
+               narg);
+  if (!allocated) allocate();
+  int ilo, ihi, jlo, jhi;
+  utils::bounds(FLERR, arg[0], 1, atom->ntypes, ilo, ihi, error);
+  utils::bounds(FLERR, arg[1], 1, atom->ntypes, jlo, jhi, error);
+  const double e = utils::numeric(FLERR, arg[2], false, lmp);
+  const double f = utils::numeric(FLERR, arg[3], false, lmp);
+  if (e < 0.0 || e > 1.0)
+    error->all(FLERR,
+               "pair bedload/restitution: e_p (tangential restitution) must be between 0 and 1, "
+               "got {}",
+               e);
+  if (f < 0.0 || f > 1.0)
+    error->all(FLERR,
+               "pair bedload/restitution: f_p (normal restitution) must be between 0 and 1, got {}",
+               f);
+  int count = 0;
+  for (int i = ilo; i <= ihi; i++)
+    for (int j = std::max(jlo, i); j <= jhi; j++) {
+      e_p[i][j] = e;
+      f_p[i][j] = f;
+      setflag[i][j] = 1;
+      count++;
+    }
+  if (count == 0) error->all(FLERR, "pair bedload/restitution: pair_coeff sets no type pair");
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairBedloadRestitution::init_style()
+{
+  BEDLOAD::require_sphere_grains(lmp, "pair bedload/restitution");
+  if (domain->triclinic) error->all(FLERR, "pair bedload/restitution requires an orthogonal box");
+  if (comm->ghost_velocity == 0)
+    error->all(FLERR,
+               "pair bedload/restitution requires ghost velocities: use 'comm_modify vel yes'");
+  if (force->newton_pair == 0 && comm->nprocs > 1)
+    error->warning(FLERR, "pair bedload/restitution does not use newton_pair; ignoring it");
+  BEDLOAD::request_full_neighbor_list(neighbor, this, instance_me);
+  if (neighbor->delay > 0 || neighbor->every > 1 || !neighbor->dist_check)
+    error->warning(FLERR,
+                   "pair bedload/restitution: a neighbor list built only every {} steps after a "
+                   "delay of {} can miss collisions: use 'neigh_modify delay 0 every 1 check yes'",
+                   neighbor->every, neighbor->delay);
+
+  // largest grain radius of each type: the contact distance bounds the cutoff
+  const int ntypes = atom->ntypes;
+  std::vector<double> local(ntypes + 1, 0.0);
+  for (int i = 0; i < atom->nlocal; i++)
+    local[atom->type[i]] = std::max(local[atom->type[i]], atom->radius[i]);
+  MPI_Allreduce(local.data(), maxrad, ntypes + 1, MPI_DOUBLE, MPI_MAX, world);
+
+  // same inertial mass as fix bedload/drag: m + C_M rho V; the bed, for squeezed grains
+  inertia_rho = inertia_cm = 0.0;
+  wall = nullptr;
+  stats = nullptr;
+  for (int i = 0; i < modify->nfix; i++) {
+    Fix *fix = modify->fix[i];
+    if (strcmp(fix->style, "bedload/drag") == 0 && inertia_rho == 0.0) {
+      int dim = 0;
+      auto *rho = static_cast<double *>(fix->extract("rho_fluid", dim));
+      auto *cm = static_cast<double *>(fix->extract("added_mass_coeff", dim));
+      if (rho && cm) {
+        inertia_rho = *rho;
+        inertia_cm = *cm;
+      }
+    } else if (strcmp(fix->style, "bedload/wall") == 0 && !wall) {
+      wall = static_cast<FixBedloadWall *>(fix);
+    } else if (strcmp(fix->style, "bedload/collisions") == 0 && !stats) {
+      stats = static_cast<FixBedloadCollisions *>(fix);
+    }
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+double PairBedloadRestitution::init_one(int i, int j)
+{
+  if (setflag[i][j] == 0) {
+    if (setflag[i][i] == 0 || setflag[j][j] == 0)
+      error->all(FLERR,
+                 "pair bedload/restitution: coefficients for type pair {} {} are missing "
+                 "(pair_coeff {} {} e_p f_p, or both {} {} and {} {} for mixing)",
+                 i, j, i, j, i, i, j, j);
+    // mixing: geometric mean, as LAMMPS mixes energies
+    e_p[i][j] = std::sqrt(e_p[i][i] * e_p[j][j]);
+    f_p[i][j] = std::sqrt(f_p[i][i] * f_p[j][j]);
+  }
+  e_p[j][i] = e_p[i][j];
+  f_p[j][i] = f_p[i][j];
+  cut[i][j] = cut[j][i] = maxrad[i] + maxrad[j];
+  return cut[i][j];
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairBedloadRestitution::grow_work()
+{
+  const int nall = atom->nlocal + atom->nghost;
+  if (nall <= nmax_work) return;
+  nmax_work = atom->nmax > nall ? atom->nmax : nall;
+  memory->destroy(path_start);
+  memory->destroy(best_tau);
+  memory->destroy(best_partner);
+  memory->destroy(best_index);
+  memory->create(path_start, nmax_work, "pair:path_start");
+  memory->create(best_tau, nmax_work, "pair:best_tau");
+  memory->create(best_partner, nmax_work, "pair:best_partner");
+  memory->create(best_index, nmax_work, "pair:best_index");
+}
+
+double PairBedloadRestitution::inertial_mass(int i) const
+{
+  return atom->rmass[i] + inertia_cm * inertia_rho * BEDLOAD::sphere_volume(2.0 * atom->radius[i]);
+}
+
+/* ----------------------------------------------------------------------
+   next event of the pair (a, b), a the lower atom ID, from the state of this
+   round. The pair moves in straight lines with its current velocities since
+   the later of the two path starts; a collision is the first moment along
+   that relative path at which the centres are r_a + r_b apart and approach.
+------------------------------------------------------------------------- */
+
+PairBedloadRestitution::EventKind PairBedloadRestitution::next_event(int a, int b, double &tau,
+                                                                     Vec3 &normal) const
+{
+  double **x = atom->x;
+  double **v = atom->v;
+  const double reach = atom->radius[a] + atom->radius[b];
+  const Vec3 r1(x[a][0] - x[b][0], x[a][1] - x[b][1], x[a][2] - x[b][2]);
+  const Vec3 w(v[a][0] - v[b][0], v[a][1] - v[b][1], v[a][2] - v[b][2]);
+  const double start = std::max(path_start[a], path_start[b]);
+  const Vec3 r0 = r1 - ((1.0 - start) * update->dt) * w;
+  const double along = BEDLOAD::swept_sphere_contact(r0, r1, Vec3::Zero(), reach);
+  if (along >= 0.0) {
+    tau = start + (1.0 - start) * along;
+    const Vec3 at = r0 + along * (r1 - r0);
+    const double distance = at.norm();
+    normal = distance > 0.0 ? Vec3(at / distance) : Vec3(0.0, 1.0, 0.0);
+    return EVENT_COLLIDE;
+  }
+  const double allowed = reach * (1.0 - overlap_tolerance);
+  if (r1.squaredNorm() < allowed * allowed) {
+    tau = kSeparateKey;
+    const double distance = r1.norm();
+    normal = distance > 0.0 ? Vec3(r1 / distance) : Vec3(0.0, 1.0, 0.0);
+    return EVENT_SEPARATE;
+  }
+  return EVENT_NONE;
+}
+
+// is (tau, partner ID) earlier than grain i's best so far? ties go to the lower ID
+bool PairBedloadRestitution::better(double tau, double partner, int i) const
+{
+  if (tau != best_tau[i]) return tau < best_tau[i];
+  return best_partner[i] < 0.0 || partner < best_partner[i];
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairBedloadRestitution::compute(int eflag, int vflag)
+{
+  ev_init(eflag, vflag);
+  grow_work();
+  double **x = atom->x;
+  double **v = atom->v;
+  const tagint *tag = atom->tag;
+  const int *type = atom->type;
+  const int nlocal = atom->nlocal;
+  const int nall = nlocal + atom->nghost;
+  const double dt = update->dt;
+  for (int i = 0; i < nall; i++) path_start[i] = 0.0;
+
+  const int inum = list->inum;
+  const int *ilist = list->ilist;
+  const int *numneigh = list->numneigh;
+  int **firstneigh = list->firstneigh;
+
+  double step_collisions = 0.0, step_separations = 0.0;
+  int rounds = 0;
+  bool exhausted = true;
+
+  for (int round = 0; round < max_rounds; round++) {
+    if (round > 0) {
+      comm_mode = COMM_STATE;
+      BEDLOAD::forward_comm(comm, this);
+    }
+
+    // every local grain's earliest event
+    for (int ii = 0; ii < inum; ii++) {
+      const int i = ilist[ii];
+      best_tau[i] = kNoEvent;
+      best_partner[i] = -1.0;
+      best_index[i] = -1;
+      const int *jlist = firstneigh[i];
+      for (int jj = 0; jj < numneigh[i]; jj++) {
+        const int j = jlist[jj] & NEIGHMASK;
+        if (tag[j] == tag[i]) continue;
+        const bool i_first = tag[i] < tag[j];
+        double tau;
+        Vec3 normal;
+        if (next_event(i_first ? i : j, i_first ? j : i, tau, normal) == EVENT_NONE) continue;
+        if (better(tau, static_cast<double>(tag[j]), i)) {
+          best_tau[i] = tau;
+          best_partner[i] = static_cast<double>(tag[j]);
+          best_index[i] = j;
+        }
+      }
+    }
+    comm_mode = COMM_BEST;
+    BEDLOAD::forward_comm(comm, this);
+
+    // resolve every pair whose two grains name each other (disjoint pairs)
+    int applied = 0;
+    for (int ii = 0; ii < inum; ii++) {
+      const int i = ilist[ii];
+      const int j = best_index[i];
+      if (j < 0 || best_partner[j] != static_cast<double>(tag[i])) continue;
+      if (j < nlocal && tag[j] < tag[i]) continue;    // both local: done from the lower ID
+      const bool i_first = tag[i] < tag[j];
+      const int a = i_first ? i : j, b = i_first ? j : i;
+      double tau;
+      Vec3 n;
+      const EventKind kind = next_event(a, b, tau, n);
+      const double ma = inertial_mass(a), mb = inertial_mass(b);
+      Vec3 da = Vec3::Zero(), db = Vec3::Zero();    // changes of x (collision: of v too)
+      if (kind == EVENT_COLLIDE) {
+        const Vec3 w(v[a][0] - v[b][0], v[a][1] - v[b][1], v[a][2] - v[b][2]);
+        const Vec3 dva =
+            BEDLOAD::collision_dv1(w, n, ma, mb, e_p[type[a]][type[b]], f_p[type[a]][type[b]]);
+        const Vec3 dvb = -(ma / mb) * dva;
+        if (stats) {
+          if (tag[i] < tag[j]) stats->record(a, b, tau, n, dva, dvb);
+          if (a < nlocal) stats->count(a);
+          if (b < nlocal) stats->count(b);
+        }
+        for (int k = 0; k < 3; k++) {
+          if (a < nlocal) {
+            x[a][k] += (1.0 - tau) * dt * dva[k];
+            v[a][k] += dva[k];
+          }
+          if (b < nlocal) {
+            x[b][k] += (1.0 - tau) * dt * dvb[k];
+            v[b][k] += dvb[k];
+          }
+        }
+        if (a < nlocal) path_start[a] = tau;
+        if (b < nlocal) path_start[b] = tau;
+        if (tag[i] < tag[j]) step_collisions += 1.0;
+      } else if (kind == EVENT_SEPARATE) {
+        const double reach = atom->radius[a] + atom->radius[b];
+        const Vec3 r(x[a][0] - x[b][0], x[a][1] - x[b][1], x[a][2] - x[b][2]);
+        const double excess = reach * (1.0 - overlap_tolerance) - r.norm();
+        da = (mb / (ma + mb) * excess) * n;
+        db = -(ma / (ma + mb) * excess) * n;
+        for (int k = 0; k < 3; k++) {
+          if (a < nlocal) x[a][k] += da[k];
+          if (b < nlocal) x[b][k] += db[k];
+        }
+        if (tag[i] < tag[j]) step_separations += 1.0;
+      }
+      applied++;
+      // a grain pushed into the bed stays on it
+      if (wall) {
+        if (a < nlocal) wall->keep_off_bed(a);
+        if (b < nlocal) wall->keep_off_bed(b);
+      }
+    }
+    rounds++;
+    int applied_any = 0;
+    MPI_Allreduce(&applied, &applied_any, 1, MPI_INT, MPI_SUM, world);
+    if (applied_any == 0) {
+      exhausted = false;
+      break;
+    }
+  }
+
+  total_collisions += step_collisions;
+  pvector[0] = step_collisions;
+  pvector[1] = total_collisions;
+  pvector[2] = comm->me == 0 ? rounds : 0.0;
+  pvector[3] = step_separations;
+  pvector[4] = (comm->me == 0 && exhausted) ? 1.0 : 0.0;
+}
+
+/* ---------------------------------------------------------------------- */
+
+int PairBedloadRestitution::pack_forward_comm(int n, int *list_send, double *buf, int pbc_flag,
+                                              int *pbc)
+{
+  int m = 0;
+  if (comm_mode == COMM_BEST) {
+    for (int k = 0; k < n; k++) {
+      const int j = list_send[k];
+      buf[m++] = best_tau[j];
+      buf[m++] = best_partner[j];
+    }
+    return m;
+  }
+  double **x = atom->x;
+  double **v = atom->v;
+  double dx = 0.0, dy = 0.0, dz = 0.0;
+  if (pbc_flag) {
+    dx = pbc[0] * domain->xprd;
+    dy = pbc[1] * domain->yprd;
+    dz = pbc[2] * domain->zprd;
+  }
+  for (int k = 0; k < n; k++) {
+    const int j = list_send[k];
+    buf[m++] = x[j][0] + dx;
+    buf[m++] = x[j][1] + dy;
+    buf[m++] = x[j][2] + dz;
+    buf[m++] = v[j][0];
+    buf[m++] = v[j][1];
+    buf[m++] = v[j][2];
+    buf[m++] = path_start[j];
+  }
+  return m;
+}
+
+void PairBedloadRestitution::unpack_forward_comm(int n, int first, double *buf)
+{
+  int m = 0;
+  const int last = first + n;
+  if (comm_mode == COMM_BEST) {
+    for (int i = first; i < last; i++) {
+      best_tau[i] = buf[m++];
+      best_partner[i] = buf[m++];
+    }
+    return;
+  }
+  double **x = atom->x;
+  double **v = atom->v;
+  for (int i = first; i < last; i++) {
+    x[i][0] = buf[m++];
+    x[i][1] = buf[m++];
+    x[i][2] = buf[m++];
+    v[i][0] = buf[m++];
+    v[i][1] = buf[m++];
+    v[i][2] = buf[m++];
+    path_start[i] = buf[m++];
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairBedloadRestitution::write_restart_settings(FILE *fp)
+{
+  fwrite(&max_rounds, sizeof(int), 1, fp);
+  fwrite(&overlap_tolerance, sizeof(double), 1, fp);
+}
+
+void PairBedloadRestitution::read_restart_settings(FILE *fp)
+{
+  if (comm->me == 0) {
+    utils::sfread(FLERR, &max_rounds, sizeof(int), 1, fp, nullptr, error);
+    utils::sfread(FLERR, &overlap_tolerance, sizeof(double), 1, fp, nullptr, error);
+  }
+  MPI_Bcast(&max_rounds, 1, MPI_INT, 0, world);
+  MPI_Bcast(&overlap_tolerance, 1, MPI_DOUBLE, 0, world);
+}
+
+void PairBedloadRestitution::write_restart(FILE *fp)
+{
+  write_restart_settings(fp);
+  for (int i = 1; i <= atom->ntypes; i++)
+    for (int j = i; j <= atom->ntypes; j++) {
+      fwrite(&setflag[i][j], sizeof(int), 1, fp);
+      if (setflag[i][j]) {
+        fwrite(&e_p[i][j], sizeof(double), 1, fp);
+        fwrite(&f_p[i][j], sizeof(double), 1, fp);
+      }
+    }
+}
+
+void PairBedloadRestitution::read_restart(FILE *fp)
+{
+  read_restart_settings(fp);
+  allocate();
+  const int me = comm->me;
+  for (int i = 1; i <= atom->ntypes; i++)
+    for (int j = i; j <= atom->ntypes; j++) {
+      if (me == 0) utils::sfread(FLERR, &setflag[i][j], sizeof(int), 1, fp, nullptr, error);
+      MPI_Bcast(&setflag[i][j], 1, MPI_INT, 0, world);
+      if (setflag[i][j]) {
+        if (me == 0) {
+          utils::sfread(FLERR, &e_p[i][j], sizeof(double), 1, fp, nullptr, error);
+          utils::sfread(FLERR, &f_p[i][j], sizeof(double), 1, fp, nullptr, error);
+        }
+        MPI_Bcast(&e_p[i][j], 1, MPI_DOUBLE, 0, world);
+        MPI_Bcast(&f_p[i][j], 1, MPI_DOUBLE, 0, world);
+      }
+    }
+}
+
+void PairBedloadRestitution::write_data(FILE *fp)
+{
+  for (int i = 1; i <= atom->ntypes; i++) fprintf(fp, "%d %.15g %.15g\n", i, e_p[i][i], f_p[i][i]);
+}
+
+void PairBedloadRestitution::write_data_all(FILE *fp)
+{
+  for (int i = 1; i <= atom->ntypes; i++)
+    for (int j = i; j <= atom->ntypes; j++)
+      fprintf(fp, "%d %d %.15g %.15g\n", i, j, e_p[i][j], f_p[i][j]);
+}
+
+/* ---------------------------------------------------------------------- */
+
+double PairBedloadRestitution::memory_usage()
+{
+  return 4.0 * nmax_work * sizeof(double);
+}
+
+void *PairBedloadRestitution::extract(const char *name, int &dim)
+{
+  dim = 2;
+  if (strcmp(name, "e_p") == 0) return e_p;
+  if (strcmp(name, "f_p") == 0) return f_p;
+  return nullptr;
+}
