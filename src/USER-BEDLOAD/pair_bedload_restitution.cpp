@@ -42,7 +42,7 @@ using BEDLOAD::Vec3;
 namespace {
 enum { COMM_STATE, COMM_BEST };
 constexpr double kNoEvent = std::numeric_limits<double>::infinity();
-constexpr double kSeparateKey = 2.0;    // push-aparts come after every collision
+constexpr double kSeparateKey = 2.0;    // push-aparts (keys in [2, 3)) after every collision
 }    // namespace
 
 /* ---------------------------------------------------------------------- */
@@ -56,6 +56,7 @@ PairBedloadRestitution::PairBedloadRestitution(LAMMPS *lmp) :
   BEDLOAD::cite_model(lmp);
   single_enable = 0;
   restartinfo = 1;
+  writedata = 1;
   no_virial_fdotr_compute = 1;
   comm_forward = 7;
   nextra = 5;
@@ -216,12 +217,8 @@ void PairBedloadRestitution::init_style()
 double PairBedloadRestitution::init_one(int i, int j)
 {
   if (setflag[i][j] == 0) {
-    if (setflag[i][i] == 0 || setflag[j][j] == 0)
-      error->all(FLERR,
-                 "pair bedload/restitution: coefficients for type pair {} {} are missing "
-                 "(pair_coeff {} {} e_p f_p, or both {} {} and {} {} for mixing)",
-                 i, j, i, j, i, i, j, j);
-    // mixing: geometric mean, as LAMMPS mixes energies
+    // mixing (LAMMPS has checked that every type has its own coefficients): geometric
+    // mean, as LAMMPS mixes energies
     e_p[i][j] = std::sqrt(e_p[i][i] * e_p[j][j]);
     f_p[i][j] = std::sqrt(f_p[i][i] * f_p[j][j]);
   }
@@ -278,10 +275,12 @@ PairBedloadRestitution::EventKind PairBedloadRestitution::next_event(int a, int 
     normal = distance > 0.0 ? Vec3(at / distance) : Vec3(0.0, 1.0, 0.0);
     return EVENT_COLLIDE;
   }
-  const double allowed = reach * (1.0 - overlap_tolerance);
+  // pushed apart to exactly the allowed distance, so a margin keeps round-off from
+  // calling such a pair overlapping again
+  const double allowed = reach * (1.0 - overlap_tolerance - 1e-9);
   if (r1.squaredNorm() < allowed * allowed) {
-    tau = kSeparateKey;
     const double distance = r1.norm();
+    tau = kSeparateKey + distance / reach;    // after every collision; the deepest first
     normal = distance > 0.0 ? Vec3(r1 / distance) : Vec3(0.0, 1.0, 0.0);
     return EVENT_SEPARATE;
   }
