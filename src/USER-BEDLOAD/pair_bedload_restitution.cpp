@@ -24,6 +24,7 @@
 #include "fix_bedload_collisions.h"
 #include "fix_bedload_wall.h"
 #include "force.h"
+#include "group.h"
 #include "memory.h"
 #include "modify.h"
 #include "neigh_list.h"
@@ -50,8 +51,8 @@ constexpr double kSeparateKey = 2.0;    // push-aparts (keys in [2, 3)) after ev
 PairBedloadRestitution::PairBedloadRestitution(LAMMPS *lmp) :
     Pair(lmp), e_p(nullptr), f_p(nullptr), cut(nullptr), maxrad(nullptr), max_rounds(100),
     overlap_tolerance(0.01), path_start(nullptr), best_tau(nullptr), best_partner(nullptr),
-    best_index(nullptr), nmax_work(0), total_collisions(0.0), comm_mode(COMM_STATE),
-    inertia_rho(0.0), inertia_cm(0.0), wall(nullptr), stats(nullptr)
+    best_index(nullptr), nmax_work(0), total_collisions(0.0), frozen_groupbit(0),
+    comm_mode(COMM_STATE), inertia_rho(0.0), inertia_cm(0.0), wall(nullptr), stats(nullptr)
 {
   BEDLOAD::cite_model(lmp);
   single_enable = 0;
@@ -123,8 +124,19 @@ void PairBedloadRestitution::settings(int narg, char **arg)
                    "fraction of r_i + r_j), got {}",
                    overlap_tolerance);
       iarg += 2;
+    } else if (strcmp(arg[iarg], "frozen") == 0) {
+      if (iarg + 1 >= narg)
+        error->all(FLERR, "pair bedload/restitution: keyword 'frozen' needs a group ID");
+      const int igroup = group->find(arg[iarg + 1]);
+      if (igroup < 0)
+        error->all(FLERR, "pair bedload/restitution: group '{}' for keyword 'frozen' not found",
+                   arg[iarg + 1]);
+      frozen_groupbit = group->bitmask[igroup];
+      iarg += 2;
     } else {
-      error->all(FLERR, "pair bedload/restitution: unknown keyword '{}' (valid: rounds, tolerance)",
+      error->all(FLERR,
+                 "pair bedload/restitution: unknown keyword '{}' (valid: rounds, tolerance, "
+                 "frozen)",
                  arg[iarg]);
     }
   }
@@ -333,7 +345,7 @@ void PairBedloadRestitution::compute(int eflag, int vflag)
       const int *jlist = firstneigh[i];
       for (int jj = 0; jj < numneigh[i]; jj++) {
         const int j = jlist[jj] & NEIGHMASK;
-        if (tag[j] == tag[i]) continue;
+        if (tag[j] == tag[i] || (frozen(i) && frozen(j))) continue;
         const bool i_first = tag[i] < tag[j];
         double tau;
         Vec3 normal;
@@ -360,13 +372,19 @@ void PairBedloadRestitution::compute(int eflag, int vflag)
       double tau;
       Vec3 n;
       const EventKind kind = next_event(a, b, tau, n);
-      const double ma = inertial_mass(a), mb = inertial_mass(b);
+      // a frozen grain (keyword frozen) has infinite mass: it takes no share of the change
+      const bool a_moves = !frozen(a), b_moves = !frozen(b);
+      const double ma = a_moves ? inertial_mass(a) : 1.0, mb = b_moves ? inertial_mass(b) : 1.0;
+      const double share_a = b_moves ? (a_moves ? mb / (ma + mb) : 0.0) : 1.0;
+      const double share_b = 1.0 - share_a;
       Vec3 da = Vec3::Zero(), db = Vec3::Zero();    // changes of x (collision: of v too)
       if (kind == EVENT_COLLIDE) {
         const Vec3 w(v[a][0] - v[b][0], v[a][1] - v[b][1], v[a][2] - v[b][2]);
-        const Vec3 dva =
-            BEDLOAD::collision_dv1(w, n, ma, mb, e_p[type[a]][type[b]], f_p[type[a]][type[b]]);
-        const Vec3 dvb = -(ma / mb) * dva;
+        // the change of the relative velocity, shared out by inertial mass
+        const Vec3 dw = 2.0 *
+            BEDLOAD::collision_dv1(w, n, 1.0, 1.0, e_p[type[a]][type[b]], f_p[type[a]][type[b]]);
+        const Vec3 dva = share_a * dw;
+        const Vec3 dvb = -share_b * dw;
         if (stats) {
           if (tag[i] < tag[j]) stats->record(a, b, tau, n, dva, dvb);
           if (a < nlocal) stats->count(a);
@@ -389,8 +407,8 @@ void PairBedloadRestitution::compute(int eflag, int vflag)
         const double reach = atom->radius[a] + atom->radius[b];
         const Vec3 r(x[a][0] - x[b][0], x[a][1] - x[b][1], x[a][2] - x[b][2]);
         const double excess = reach * (1.0 - overlap_tolerance) - r.norm();
-        da = (mb / (ma + mb) * excess) * n;
-        db = -(ma / (ma + mb) * excess) * n;
+        da = (share_a * excess) * n;
+        db = -(share_b * excess) * n;
         for (int k = 0; k < 3; k++) {
           if (a < nlocal) x[a][k] += da[k];
           if (b < nlocal) x[b][k] += db[k];

@@ -15,6 +15,7 @@ PairStyle(bedload/restitution,PairBedloadRestitution);
 #ifndef LMP_PAIR_BEDLOAD_RESTITUTION_H
 #define LMP_PAIR_BEDLOAD_RESTITUTION_H
 
+#include "atom.h"
 #include "pair.h"
 
 #include "bedload_kernels.h"
@@ -57,7 +58,9 @@ class PairBedloadRestitution : public Pair {
   int *best_index;    // local grains: neighbor index of the best partner
   int nmax_work;
   double total_collisions;    // since the pair style was defined (this rank's share)
-  int comm_mode;              // COMM_STATE: x, v, path_start; COMM_BEST: best event
+  int frozen_groupbit;        // grains of infinite mass (a bed of frozen grains), 0: none
+  bool frozen(int i) const { return (atom->mask[i] & frozen_groupbit) != 0; }
+  int comm_mode;    // COMM_STATE: x, v, path_start; COMM_BEST: best event
 
   double inertia_rho, inertia_cm;       // added mass from fix bedload/drag (0 without)
   class FixBedloadWall *wall;           // bed constraint for grains squeezed against it

@@ -367,3 +367,26 @@ def test_coefficients_survive_restart_and_data_file(tmp_path):
     for name in ("pair.data", "again.data"):
         text = (tmp_path / name).read_text()
         assert "1 1 0.8 0.6" in text and "2 2 0.5 0.9" in text and "1 2 0.3 0.4" in text
+
+
+def test_frozen_grains_have_infinite_mass(tmp_path):
+    path = tmp_path / "in.frozen"
+    path.write_text((runner.REPO / "examples" / "pair" / "in.compare").read_text()
+                    .split("# ---------------- Part B")[0]
+                    .replace("../../potentials", str(runner.REPO / "potentials")))
+    out = runner.run("lmp_bedload", path).stdout
+    line = [s for s in out.splitlines() if s.startswith("BEDLOAD compare")][0]
+    assert "grain-grain 0.8000" in line and "grain-bed 0.4000" in line
+
+
+COMPARE = runner.REPO / "examples" / "pair" / "in.compare"
+
+
+@pytest.mark.parametrize("model", ["restitution", "granular"])
+def test_compare_example_runs_both_models(lammps_runner, model):
+    if lammps_runner == "lmp_bedload" or model == "restitution":
+        out = runner.run(lammps_runner, COMPARE, variables={"model": model}).stdout
+        lines = [s for s in out.splitlines() if s.startswith("BEDLOAD compare")]
+        assert len(lines) == 2
+        if model == "restitution":
+            assert "grain-grain 0.8000" in lines[0] and "grain-bed 0.4000" in lines[0]
