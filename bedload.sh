@@ -3,7 +3,7 @@
 # idempotent: it installs the Debian packages it needs (root only for apt-get), fetches
 # Debian's LAMMPS source, configures and builds with CMake, then runs.
 #
-#   ./bedload.sh run     the main job (for now: the drag and wall examples, with results)
+#   ./bedload.sh run     the main job (for now: the drag, wall and pair examples, with results)
 #   ./bedload.sh test    the whole test suite: C++ unit tests (CTest) and pytest, through
 #                        lmp_bedload, `plugin load` (builds LAMMPS with PLUGIN) and an
 #                        in-tree LAMMPS build
@@ -33,6 +33,12 @@ run_main_job() {
   for run in 1 3 5; do
     "$build/lmp_bedload" -in in.wall -var bl_run "$run" -log "log.wall.$run" -screen none
     grep '^BEDLOAD' "log.wall.$run"
+  done
+  echo "== BEDLOAD: pair bedload/restitution next to pair granular (examples/pair/in.compare)"
+  cd "$repo/examples/pair"
+  for model in restitution granular; do
+    "$build/lmp_bedload" -in in.compare -var model "$model" -log "log.$model" -screen none
+    grep '^BEDLOAD' "log.$model"
   done
 }
 

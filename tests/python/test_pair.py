@@ -390,3 +390,22 @@ def test_compare_example_runs_both_models(lammps_runner, model):
         assert len(lines) == 2
         if model == "restitution":
             assert "grain-grain 0.8000" in lines[0] and "grain-bed 0.4000" in lines[0]
+
+
+def test_collision_statistics_counts_and_height_pdf(grains):
+    rng = np.random.default_rng(9)
+    sites = [(1.0 + 0.8 * i, 1.0 + 0.8 * j) for i in range(10) for j in range(10)]
+    g = grains([(x, y, *rng.normal(0, 30, 2)) for x, y in sites], coeffs="* * 0.9 0.9")
+    g.run(300)
+    collisions = g.pair(1)
+    counts = sorted_by_id(g.lmp, g.lmp.numpy.extract_fix("coll", 1, 1))
+    assert collisions > 50
+    # every collision counts once for each of its two grains
+    assert np.sum(counts) == 2 * collisions
+    recorded = g.lmp.extract_fix("coll", 0, 0)
+    assert recorded == collisions
+    table = np.array([[g.lmp.extract_fix("coll", 0, 2, r, c) for c in range(2)]
+                      for r in range(50)])
+    width = table[1, 0] - table[0, 0]
+    assert np.sum(table[:, 1]) * width == pytest.approx(1.0, abs=1e-12)
+    assert len(g.events()) == collisions
