@@ -11,6 +11,12 @@
 #include "error.h"
 #include "lammps.h"
 
+#include <mpi.h>
+
+#include <algorithm>
+#include <initializer_list>
+#include <vector>
+
 namespace BEDLOAD {
 
 inline void cite_model(LAMMPS_NS::LAMMPS *lmp)
@@ -34,6 +40,45 @@ inline void require_sphere_grains(LAMMPS_NS::LAMMPS *lmp, const char *command)
                     "{} requires per-atom radius and mass (atom_style sphere), atom_style {} "
                     "has none",
                     command, lmp->atom->atom_style);
+}
+
+// Event rows (width doubles each) of every rank, gathered on rank 0 and sorted there by
+// the given columns, so an event file does not depend on the number of ranks. Empties
+// `rows`; returns the sorted rows on rank 0, nothing on the others.
+inline std::vector<double> gather_sorted_rows(MPI_Comm world, std::vector<double> &rows, int width,
+                                              std::initializer_list<int> keys)
+{
+  int me = 0, nprocs = 1;
+  MPI_Comm_rank(world, &me);
+  MPI_Comm_size(world, &nprocs);
+  const int nvalues = static_cast<int>(rows.size());
+  std::vector<int> sizes(nprocs), displs(nprocs);
+  MPI_Gather(&nvalues, 1, MPI_INT, sizes.data(), 1, MPI_INT, 0, world);
+  std::vector<double> all;
+  if (me == 0) {
+    int total = 0;
+    for (int p = 0; p < nprocs; p++) {
+      displs[p] = total;
+      total += sizes[p];
+    }
+    all.resize(total);
+  }
+  MPI_Gatherv(rows.data(), nvalues, MPI_DOUBLE, all.data(), sizes.data(), displs.data(), MPI_DOUBLE,
+              0, world);
+  rows.clear();
+  if (me != 0) return {};
+  const size_t count = all.size() / width;
+  std::vector<size_t> order(count);
+  for (size_t r = 0; r < count; r++) order[r] = r;
+  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+    for (int k : keys)
+      if (all[a * width + k] != all[b * width + k]) return all[a * width + k] < all[b * width + k];
+    return false;
+  });
+  std::vector<double> sorted;
+  sorted.reserve(all.size());
+  for (size_t r : order) sorted.insert(sorted.end(), &all[r * width], &all[r * width] + width);
+  return sorted;
 }
 
 }    // namespace BEDLOAD

@@ -182,34 +182,12 @@ void FixBedloadCollisions::post_run()
 
 void FixBedloadCollisions::flush_events()
 {
-  const int width = kEventFields;
-  const int nvalues = static_cast<int>(event_buffer.size());
-  std::vector<int> sizes(comm->nprocs), displs(comm->nprocs);
-  MPI_Gather(&nvalues, 1, MPI_INT, sizes.data(), 1, MPI_INT, 0, world);
-  std::vector<double> all;
-  if (comm->me == 0) {
-    int total = 0;
-    for (int p = 0; p < comm->nprocs; p++) {
-      displs[p] = total;
-      total += sizes[p];
-    }
-    all.resize(total);
-  }
-  MPI_Gatherv(event_buffer.data(), nvalues, MPI_DOUBLE, all.data(), sizes.data(), displs.data(),
-              MPI_DOUBLE, 0, world);
-  event_buffer.clear();
-  if (comm->me != 0 || !events_fp) return;
-  const size_t rows = all.size() / width;
-  std::vector<size_t> order(rows);
-  for (size_t r = 0; r < rows; r++) order[r] = r;
-  // by step, time, then atom IDs: the file does not depend on the number of ranks
-  std::sort(order.begin(), order.end(), [&](size_t p, size_t q) {
-    for (int k : {0, 1, 2, 3})
-      if (all[p * width + k] != all[q * width + k]) return all[p * width + k] < all[q * width + k];
-    return false;
-  });
-  for (size_t r : order) {
-    const double *row = &all[r * width];
+  // by step, time, then atom IDs
+  const std::vector<double> all =
+      BEDLOAD::gather_sorted_rows(world, event_buffer, kEventFields, {0, 1, 2, 3});
+  if (!events_fp) return;
+  for (size_t r = 0; r < all.size() / kEventFields; r++) {
+    const double *row = &all[r * kEventFields];
     fmt::print(events_fp, "{} {:.15g} {} {}", static_cast<bigint>(row[0]), row[1],
                static_cast<tagint>(row[2]), static_cast<tagint>(row[3]));
     for (int k = 4; k < kEventFields; k++) fmt::print(events_fp, " {:.15g}", row[k]);

@@ -729,33 +729,10 @@ void FixBedloadWall::post_run()
 
 void FixBedloadWall::flush_events()
 {
-  const int nlocal_values = static_cast<int>(event_buffer.size());
-  std::vector<int> counts(comm->nprocs), displs(comm->nprocs);
-  MPI_Gather(&nlocal_values, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, world);
-  std::vector<double> all;
-  if (comm->me == 0) {
-    int total = 0;
-    for (int p = 0; p < comm->nprocs; p++) {
-      displs[p] = total;
-      total += counts[p];
-    }
-    all.resize(total);
-  }
-  MPI_Gatherv(event_buffer.data(), nlocal_values, MPI_DOUBLE, all.data(), counts.data(),
-              displs.data(), MPI_DOUBLE, 0, world);
-  event_buffer.clear();
-  if (comm->me != 0 || !events_fp) return;
-
-  const size_t rows = all.size() / kEventFields;
-  std::vector<size_t> order(rows);
-  for (size_t r = 0; r < rows; r++) order[r] = r;
-  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) {
-    const double *ra = &all[a * kEventFields], *rb = &all[b * kEventFields];
-    for (int k : {1, 2, 3, 0})
-      if (ra[k] != rb[k]) return ra[k] < rb[k];
-    return false;
-  });
-  for (size_t r : order) {
+  const std::vector<double> all =
+      BEDLOAD::gather_sorted_rows(world, event_buffer, kEventFields, {1, 2, 3, 0});
+  if (!events_fp) return;
+  for (size_t r = 0; r < all.size() / kEventFields; r++) {
     const double *row = &all[r * kEventFields];
     if (row[0] == 0.0)
       fmt::print(events_fp,
