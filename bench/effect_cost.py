@@ -32,6 +32,8 @@ thermo 0
 """
 FLUID = "fix fluid all bedload/drag fluid 1.0 0.01"
 WALL = "fix bed all bedload/wall regular diameter 0.5 restitution 0.7 0.4"
+PAIR = ("comm_modify vel yes\nneigh_modify delay 0 every 1 check yes\n"
+        "pair_style bedload/restitution\npair_coeff * * 0.8 0.8")
 CASES = {
     "floor: nve/sphere + gravity": "fix 1 all nve/sphere\nfix 2 all gravity 980 vector 0 -1 0",
     "bedload/drag weight only (drag off)": f"{FLUID} drag off weight 980 0 -1 0",
@@ -43,6 +45,8 @@ CASES = {
         f"{FLUID} weight 980 0 -1 0 flow log 9.4 0.4 0.5 0\n" + WALL,
     "  ... + wall event file":
         f"{FLUID} weight 980 0 -1 0 flow log 9.4 0.4 0.5 0\n" + WALL + " events ev.txt 100",
+    "  ... + grain collisions (pair bedload/restitution)":
+        f"{FLUID} weight 980 0 -1 0 flow log 9.4 0.4 0.5 0\n" + WALL + "\n" + PAIR,
 }
 
 
