@@ -387,9 +387,10 @@ def test_compare_example_runs_both_models(lammps_runner, model):
     if lammps_runner == "lmp_bedload" or model == "restitution":
         out = runner.run(lammps_runner, COMPARE, variables={"model": model}).stdout
         lines = [s for s in out.splitlines() if s.startswith("BEDLOAD compare")]
-        assert len(lines) == 2
+        assert len(lines) == (3 if model == "restitution" else 2)
         if model == "restitution":
             assert "grain-grain 0.8000" in lines[0] and "grain-bed 0.4000" in lines[0]
+            assert int(lines[2].split(":")[1].split()[0]) > 100    # collisions recorded
 
 
 def test_collision_statistics_counts_and_height_pdf(grains):
