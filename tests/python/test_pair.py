@@ -410,3 +410,43 @@ def test_collision_statistics_counts_and_height_pdf(grains):
     width = table[1, 0] - table[0, 0]
     assert np.sum(table[:, 1]) * width == pytest.approx(1.0, abs=1e-12)
     assert len(g.events()) == collisions
+
+
+def test_three_dimensional_oblique_collision():
+    """3d: the vector form holds with out-of-plane components; momentum and the
+    restitution ratios along and across the normal."""
+    lmp = bedload.lammps(cmdargs=["-log", "none", "-screen", "none", "-nocite"])
+    lmp.commands_string("""units cgs
+boundary p p p
+atom_style sphere
+atom_modify map array
+comm_modify vel yes
+neigh_modify delay 0 every 1 check yes
+region box block 0 20 0 20 0 20
+create_box 1 box
+create_atoms 1 single 5.0 10.0 10.0
+create_atoms 1 single 8.0 10.2 10.15
+set type 1 diameter 0.5
+set type 1 density 2.6
+set atom 1 vx 12 vy 1 vz -0.5
+set atom 2 vx -8 vy -1 vz 0.5
+pair_style bedload/restitution
+pair_coeff * * 0.6 0.7
+fix fluid all bedload/drag fluid 1.0 0.01 drag off addedmass 0
+timestep 1e-3
+run 0 post no""")
+    x0 = np.array(lmp.numpy.extract_atom("x")[:2])
+    v0 = np.array(lmp.numpy.extract_atom("v")[:2])
+    lmp.command("run 300 post no")
+    v = np.array(lmp.numpy.extract_atom("v")[:2])
+    w0, w1 = v0[0] - v0[1], v[0] - v[1]
+    # contact: first t with |r0 + w0 t| = d
+    r0 = x0[0] - x0[1]
+    a, b, c = w0 @ w0, r0 @ w0, r0 @ r0 - D * D
+    t = (-b - math.sqrt(b * b - a * c)) / a
+    n = (r0 + w0 * t) / D
+    assert w1 @ n == pytest.approx(-0.7 * (w0 @ n), rel=1e-10)
+    np.testing.assert_allclose(w1 - (w1 @ n) * n, 0.6 * (w0 - (w0 @ n) * n), rtol=1e-10,
+                               atol=1e-10)
+    np.testing.assert_allclose(v.sum(axis=0), v0.sum(axis=0), rtol=1e-13, atol=1e-12)
+    lmp.close()
