@@ -29,9 +29,8 @@ constexpr int kEventFields = 19;    // step time id_a id_b, contact x y z, v_a v
 /* ---------------------------------------------------------------------- */
 
 FixBedloadCollisions::FixBedloadCollisions(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), nbins(50), ylo(0.0), yhi(0.0), range_set(false), recorded(0.0),
-    reduced_recorded(0.0), reduced_at(-1), counts(nullptr), nmax_counts(0), events_every(100),
-    events_fp(nullptr)
+    FixBedloadPerAtom(lmp, narg, arg, 1), nbins(50), ylo(0.0), yhi(0.0), range_set(false),
+    recorded(0.0), reduced_recorded(0.0), reduced_at(-1), events_every(100), events_fp(nullptr)
 {
   BEDLOAD::require_sphere_grains(lmp, "fix bedload/collisions");
   int iarg = 3;
@@ -70,7 +69,6 @@ FixBedloadCollisions::FixBedloadCollisions(LAMMPS *lmp, int narg, char **arg) :
   }
 
   restart_global = 1;
-  restart_peratom = 1;
   create_attribute = 1;
   scalar_flag = 1;
   extscalar = 0;
@@ -79,17 +77,11 @@ FixBedloadCollisions::FixBedloadCollisions(LAMMPS *lmp, int narg, char **arg) :
   size_array_rows = nbins;
   size_array_cols = 2;
   extarray = 0;
-  peratom_flag = 1;
-  size_peratom_cols = 0;
-  peratom_freq = 1;
   nevery = 1;
 
   histogram.assign(nbins, 0.0);
   reduced_histogram.assign(nbins, 0.0);
-  FixBedloadCollisions::grow_arrays(atom->nmax);
-  atom->add_callback(Atom::GROW);
-  atom->add_callback(Atom::RESTART);
-  for (int i = 0; i < atom->nlocal; i++) counts[i] = 0.0;
+  for (int i = 0; i < atom->nlocal; i++) peratom[i][0] = 0.0;
 
   if (!events_path.empty() && comm->me == 0) {
     events_fp = fopen(events_path.c_str(), "w");
@@ -106,9 +98,6 @@ FixBedloadCollisions::FixBedloadCollisions(LAMMPS *lmp, int narg, char **arg) :
 FixBedloadCollisions::~FixBedloadCollisions()
 {
   if (events_fp) fclose(events_fp);
-  atom->delete_callback(id, Atom::GROW);
-  atom->delete_callback(id, Atom::RESTART);
-  memory->destroy(counts);
 }
 
 int FixBedloadCollisions::setmask()
@@ -126,7 +115,7 @@ void FixBedloadCollisions::init()
 
 void FixBedloadCollisions::count(int i)
 {
-  if (atom->mask[i] & groupbit) counts[i] += 1.0;
+  if (atom->mask[i] & groupbit) peratom[i][0] += 1.0;
 }
 
 void FixBedloadCollisions::record(int a, int b, double tau, const Vec3 &n, const Vec3 &dva,
@@ -250,62 +239,12 @@ void FixBedloadCollisions::restart(char *buf)
   std::copy(list + 2, list + 2 + nbins, histogram.begin());
 }
 
-void FixBedloadCollisions::grow_arrays(int nmax)
-{
-  memory->grow(counts, nmax, "bedload/collisions:counts");
-  vector_atom = counts;
-  nmax_counts = nmax;
-}
-
-void FixBedloadCollisions::copy_arrays(int i, int j, int /*delflag*/)
-{
-  counts[j] = counts[i];
-}
-
 void FixBedloadCollisions::set_arrays(int i)
 {
-  counts[i] = 0.0;
-}
-
-int FixBedloadCollisions::pack_exchange(int i, double *buf)
-{
-  buf[0] = counts[i];
-  return 1;
-}
-
-int FixBedloadCollisions::unpack_exchange(int nlocal, double *buf)
-{
-  counts[nlocal] = buf[0];
-  return 1;
-}
-
-int FixBedloadCollisions::pack_restart(int i, double *buf)
-{
-  buf[0] = 2;
-  buf[1] = counts[i];
-  return 2;
-}
-
-void FixBedloadCollisions::unpack_restart(int nlocal, int nth)
-{
-  double **extra = atom->extra;
-  int m = 0;
-  for (int i = 0; i < nth; i++) m += static_cast<int>(extra[nlocal][m]);
-  counts[nlocal] = extra[nlocal][m + 1];
-}
-
-int FixBedloadCollisions::size_restart(int /*nlocal*/)
-{
-  return 2;
-}
-
-int FixBedloadCollisions::maxsize_restart()
-{
-  return 2;
+  peratom[i][0] = 0.0;
 }
 
 double FixBedloadCollisions::memory_usage()
 {
-  return static_cast<double>(nmax_counts) * sizeof(double) +
-      static_cast<double>(event_buffer.capacity()) * sizeof(double);
+  return peratom_memory() + static_cast<double>(event_buffer.capacity()) * sizeof(double);
 }

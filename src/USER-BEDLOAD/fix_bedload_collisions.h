@@ -14,7 +14,7 @@ FixStyle(bedload/collisions,FixBedloadCollisions);
 #ifndef LMP_FIX_BEDLOAD_COLLISIONS_H
 #define LMP_FIX_BEDLOAD_COLLISIONS_H
 
-#include "fix.h"
+#include "fix_bedload_peratom.h"
 
 #include "bedload_kernels.h"
 
@@ -24,7 +24,7 @@ FixStyle(bedload/collisions,FixBedloadCollisions);
 
 namespace LAMMPS_NS {
 
-class FixBedloadCollisions : public Fix {
+class FixBedloadCollisions : public FixBedloadPerAtom {
  public:
   FixBedloadCollisions(class LAMMPS *, int, char **);
   ~FixBedloadCollisions() override;
@@ -36,15 +36,7 @@ class FixBedloadCollisions : public Fix {
   double compute_array(int, int) override;
   void write_restart(FILE *) override;
   void restart(char *) override;
-  void grow_arrays(int) override;
-  void copy_arrays(int, int, int) override;
   void set_arrays(int) override;
-  int pack_exchange(int, double *) override;
-  int unpack_exchange(int, double *) override;
-  int pack_restart(int, double *) override;
-  void unpack_restart(int, int) override;
-  int size_restart(int) override;
-  int maxsize_restart() override;
   double memory_usage() override;
 
   // called by pair bedload/restitution: count a collision of local grain i
@@ -61,8 +53,6 @@ class FixBedloadCollisions : public Fix {
   std::vector<double> histogram, reduced_histogram;
   double recorded, reduced_recorded;
   bigint reduced_at;
-  double *counts;
-  int nmax_counts;
   std::string events_path;
   int events_every;
   FILE *events_fp;

@@ -33,13 +33,13 @@ constexpr double kRestHopFraction = 0.01;    // rest: a rebound that would rise 
 /* ---------------------------------------------------------------------- */
 
 FixBedloadWall::FixBedloadWall(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), bed_style(BED_FLAT), plane(0.0), bed_diameter(0.0), origin(0.0),
-    origin_set(false), height_sigma(0.0), sigma_set(false), seed(0), coeff_e(0.0), coeff_f(0.0),
-    coeffs_set(false), rest_speed(0.0), rest_auto(true), max_contacts(10), gravity(0.0),
-    rho_fluid(0.0), added_mass_coeff(0.0), nbins(50), vmax(0.0), lmax(0.0), hmax(0.0),
-    vmax_set(false), lmax_set(false), hmax_set(false), state(nullptr), nmax_state(0), sums{},
-    step_contacts(0), step_projected(0), step_max_contacts(0), reduced_sums{}, reduced_step{},
-    reduced_at(-1), clock(0.0), events_every(100), events_fp(nullptr)
+    FixBedloadPerAtom(lmp, narg, arg, NCOL), bed_style(BED_FLAT), plane(0.0), bed_diameter(0.0),
+    origin(0.0), origin_set(false), height_sigma(0.0), sigma_set(false), seed(0), coeff_e(0.0),
+    coeff_f(0.0), coeffs_set(false), rest_speed(0.0), rest_auto(true), max_contacts(10),
+    gravity(0.0), rho_fluid(0.0), added_mass_coeff(0.0), nbins(50), vmax(0.0), lmax(0.0), hmax(0.0),
+    vmax_set(false), lmax_set(false), hmax_set(false), sums{}, step_contacts(0), step_projected(0),
+    step_max_contacts(0), reduced_sums{}, reduced_step{}, reduced_at(-1), clock(0.0),
+    events_every(100), events_fp(nullptr)
 {
   BEDLOAD::cite_model(lmp);
   BEDLOAD::require_sphere_grains(lmp, "fix bedload/wall");
@@ -49,7 +49,6 @@ FixBedloadWall::FixBedloadWall(LAMMPS *lmp, int narg, char **arg) :
   build_bed();
 
   restart_global = 1;
-  restart_peratom = 1;
   create_attribute = 1;
   vector_flag = 1;
   size_vector = 16;
@@ -59,17 +58,11 @@ FixBedloadWall::FixBedloadWall(LAMMPS *lmp, int narg, char **arg) :
   size_array_rows = nbins;
   size_array_cols = 2 * NQ;
   extarray = 0;
-  peratom_flag = 1;
-  size_peratom_cols = NCOL;
-  peratom_freq = 1;
   nevery = 1;
 
   histogram.assign(static_cast<size_t>(NQ) * nbins, 0.0);
   reduced_histogram.assign(histogram.size(), 0.0);
 
-  FixBedloadWall::grow_arrays(atom->nmax);
-  atom->add_callback(Atom::GROW);
-  atom->add_callback(Atom::RESTART);
   for (int i = 0; i < atom->nlocal; i++) FixBedloadWall::set_arrays(i);
 
   if (!events_path.empty() && comm->me == 0) {
@@ -90,9 +83,6 @@ FixBedloadWall::FixBedloadWall(LAMMPS *lmp, int narg, char **arg) :
 FixBedloadWall::~FixBedloadWall()
 {
   if (events_fp) fclose(events_fp);
-  atom->delete_callback(id, Atom::GROW);
-  atom->delete_callback(id, Atom::RESTART);
-  memory->destroy(state);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -408,8 +398,8 @@ void FixBedloadWall::save_start_of_step()
   for (int i = 0; i < atom->nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
     for (int k = 0; k < 3; k++) {
-      state[i][COL_X0 + k] = x[i][k];
-      state[i][COL_V0 + k] = v[i][k];
+      peratom[i][COL_X0 + k] = x[i][k];
+      peratom[i][COL_V0 + k] = v[i][k];
     }
   }
 }
@@ -444,7 +434,7 @@ template <class BED> void FixBedloadWall::resolve_contacts(const BED &bed)
 
   for (int i = 0; i < atom->nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
-    double *s_i = state[i];
+    double *s_i = peratom[i];
     const double r = radius[i];
     const Vec3 x0(s_i[COL_X0], s_i[COL_X0 + 1], s_i[COL_X0 + 2]);
     const Vec3 v0(s_i[COL_V0], s_i[COL_V0 + 1], s_i[COL_V0 + 2]);
@@ -567,7 +557,7 @@ void FixBedloadWall::record_contact(int i, double time, const Vec3 &at, const Ve
   const double alpha = std::atan2(-normal[0], normal[1]) * kRadToDeg;    // rebound plane
   const double angle_in = std::atan2(-v_in[1], v_in[0]) * kRadToDeg;
   const double angle_out = std::atan2(v_out[1], v_out[0]) * kRadToDeg;
-  state[i][COL_CONTACTS] += 1.0;
+  peratom[i][COL_CONTACTS] += 1.0;
 
   sums[S_CONTACTS] += 1.0;
   sums[S_UIN] += v_in[0];
@@ -605,17 +595,17 @@ void FixBedloadWall::record_contact(int i, double time, const Vec3 &at, const Ve
 // grain i leaves the bed at x (wrapped), time on the fix's clock, centre height y
 void FixBedloadWall::start_hop(int i, double x, double time, double y)
 {
-  state[i][COL_STATE] = STATE_HOPPING;
-  state[i][COL_HOP_X] = unwrapped_x(i, x);
-  state[i][COL_HOP_TIME] = time;
-  state[i][COL_HOP_MAX] = y - plane;
+  peratom[i][COL_STATE] = STATE_HOPPING;
+  peratom[i][COL_HOP_X] = unwrapped_x(i, x);
+  peratom[i][COL_HOP_TIME] = time;
+  peratom[i][COL_HOP_MAX] = y - plane;
 }
 
 void FixBedloadWall::record_hop(int i, double time, double x_end)
 {
-  const double length = x_end - state[i][COL_HOP_X];
-  const double height = state[i][COL_HOP_MAX];
-  const double duration = time - state[i][COL_HOP_TIME];
+  const double length = x_end - peratom[i][COL_HOP_X];
+  const double height = peratom[i][COL_HOP_MAX];
+  const double duration = time - peratom[i][COL_HOP_TIME];
   sums[S_HOPS] += 1.0;
   sums[S_LENGTH] += length;
   sums[S_HEIGHT] += height;
@@ -628,7 +618,7 @@ void FixBedloadWall::record_hop(int i, double time, double x_end)
                                     static_cast<double>(update->ntimestep),
                                     lammps_time(time),
                                     static_cast<double>(atom->tag[i]),
-                                    state[i][COL_HOP_X],
+                                    peratom[i][COL_HOP_X],
                                     length,
                                     height,
                                     duration,
@@ -687,7 +677,7 @@ template <class BED> void FixBedloadWall::hold_resting(const BED &bed)
   double **v = atom->v;
   const int *mask = atom->mask;
   for (int i = 0; i < atom->nlocal; i++) {
-    if (!(mask[i] & groupbit) || state[i][COL_STATE] != STATE_RESTING) continue;
+    if (!(mask[i] & groupbit) || peratom[i][COL_STATE] != STATE_RESTING) continue;
     const BEDLOAD::BedTouch touch = bed.settle(Vec3(x[i][0], x[i][1], x[i][2]), atom->radius[i]);
     const Vec3 held = BEDLOAD::without_inward_velocity(Vec3(v[i][0], v[i][1], v[i][2]), touch);
     for (int k = 0; k < 3; k++) v[i][k] = held[k];
@@ -758,7 +748,7 @@ void FixBedloadWall::reduce()
                 MPI_DOUBLE, MPI_SUM, world);
   double resting = 0.0;
   for (int i = 0; i < atom->nlocal; i++)
-    if ((atom->mask[i] & groupbit) && state[i][COL_STATE] == STATE_RESTING) resting += 1.0;
+    if ((atom->mask[i] & groupbit) && peratom[i][COL_STATE] == STATE_RESTING) resting += 1.0;
   const double local_step[3] = {resting, static_cast<double>(step_contacts),
                                 static_cast<double>(step_projected)};
   MPI_Allreduce(local_step, reduced_step, 3, MPI_DOUBLE, MPI_SUM, world);
@@ -878,69 +868,18 @@ void FixBedloadWall::restart(char *buf)
    per-atom state: migrates with the grain and survives restart
 ------------------------------------------------------------------------- */
 
-void FixBedloadWall::grow_arrays(int nmax)
-{
-  memory->grow(state, nmax, NCOL, "bedload/wall:state");
-  array_atom = state;
-  nmax_state = nmax;
-}
-
-void FixBedloadWall::copy_arrays(int i, int j, int /*delflag*/)
-{
-  for (int k = 0; k < NCOL; k++) state[j][k] = state[i][k];
-}
-
 void FixBedloadWall::set_arrays(int i)
 {
-  for (int k = 0; k < NCOL; k++) state[i][k] = 0.0;
-  state[i][COL_STATE] = STATE_AIRBORNE;
+  for (int k = 0; k < NCOL; k++) peratom[i][k] = 0.0;
+  peratom[i][COL_STATE] = STATE_AIRBORNE;
   for (int k = 0; k < 3; k++) {
-    state[i][COL_X0 + k] = atom->x[i][k];
-    state[i][COL_V0 + k] = atom->v[i][k];
+    peratom[i][COL_X0 + k] = atom->x[i][k];
+    peratom[i][COL_V0 + k] = atom->v[i][k];
   }
-}
-
-int FixBedloadWall::pack_exchange(int i, double *buf)
-{
-  for (int k = 0; k < NCOL; k++) buf[k] = state[i][k];
-  return NCOL;
-}
-
-int FixBedloadWall::unpack_exchange(int nlocal, double *buf)
-{
-  for (int k = 0; k < NCOL; k++) state[nlocal][k] = buf[k];
-  return NCOL;
-}
-
-int FixBedloadWall::pack_restart(int i, double *buf)
-{
-  buf[0] = NCOL + 1;
-  for (int k = 0; k < NCOL; k++) buf[k + 1] = state[i][k];
-  return NCOL + 1;
-}
-
-void FixBedloadWall::unpack_restart(int nlocal, int nth)
-{
-  double **extra = atom->extra;
-  int m = 0;
-  for (int i = 0; i < nth; i++) m += static_cast<int>(extra[nlocal][m]);
-  m++;
-  for (int k = 0; k < NCOL; k++) state[nlocal][k] = extra[nlocal][m++];
-}
-
-int FixBedloadWall::size_restart(int /*nlocal*/)
-{
-  return NCOL + 1;
-}
-
-int FixBedloadWall::maxsize_restart()
-{
-  return NCOL + 1;
 }
 
 double FixBedloadWall::memory_usage()
 {
-  return static_cast<double>(nmax_state) * NCOL * sizeof(double) +
-      static_cast<double>(histogram.size()) * 2 * sizeof(double) +
+  return peratom_memory() + static_cast<double>(histogram.size()) * 2 * sizeof(double) +
       static_cast<double>(event_buffer.capacity()) * sizeof(double);
 }

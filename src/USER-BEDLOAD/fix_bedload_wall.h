@@ -14,7 +14,7 @@ FixStyle(bedload/wall,FixBedloadWall);
 #ifndef LMP_FIX_BEDLOAD_WALL_H
 #define LMP_FIX_BEDLOAD_WALL_H
 
-#include "fix.h"
+#include "fix_bedload_peratom.h"
 
 #include "bedload_bed.h"
 
@@ -24,7 +24,7 @@ FixStyle(bedload/wall,FixBedloadWall);
 
 namespace LAMMPS_NS {
 
-class FixBedloadWall : public Fix {
+class FixBedloadWall : public FixBedloadPerAtom {
  public:
   enum BedStyle { BED_FLAT, BED_REGULAR, BED_RANDOM };
   enum GrainState { STATE_AIRBORNE = 0, STATE_HOPPING = 1, STATE_RESTING = 2 };
@@ -65,15 +65,7 @@ class FixBedloadWall : public Fix {
 
   void write_restart(FILE *) override;
   void restart(char *) override;
-  void grow_arrays(int) override;
-  void copy_arrays(int, int, int) override;
   void set_arrays(int) override;
-  int pack_exchange(int, double *) override;
-  int unpack_exchange(int, double *) override;
-  int pack_restart(int, double *) override;
-  void unpack_restart(int, int) override;
-  int size_restart(int) override;
-  int maxsize_restart() override;
   double memory_usage() override;
 
   // for pair bedload/restitution: a grain of the group pushed into the bed by a collision
@@ -105,10 +97,6 @@ class FixBedloadWall : public Fix {
   int nbins;
   double vmax, lmax, hmax;    // ranges: [-vmax, vmax], angles [-180, 180] deg, [0, lmax], [0, hmax]
   bool vmax_set, lmax_set, hmax_set;
-
-  // per-atom state
-  double **state;
-  int nmax_state;
 
   // statistics: local sums since the fix was defined (rank 0 also holds restarted totals)
   enum Sum {
