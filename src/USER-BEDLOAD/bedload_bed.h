@@ -18,6 +18,7 @@
 #include "bedload_kernels.h"
 
 #include <Eigen/Geometry>    // cross product
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -101,6 +102,12 @@ class BedPlane {
     return Vec3(at[0], surface_ + radius, at[2]);
   }
 
+  // a grain of this radius whose centre is above this height touches nothing
+  double clear_height(double radius) const
+  {
+    return surface_ + radius * (1.0 + 2.0 * kTouchTolerance);
+  }
+
   // a grain at p moved out of the bed (if it is in it), with what it touches; count 0:
   // the grain is clear of the bed
   BedTouch settle(const Vec3 &p, double radius) const
@@ -128,6 +135,13 @@ class BedRow {
       origin_(origin),
       spacing_(spacing), plane_(plane), bed_radius_(bed_radius), heights_(std::move(heights))
   {
+    for (double h : heights_) max_height_ = std::max(max_height_, h);
+  }
+
+  // a grain of this radius whose centre is above this height touches no bed grain
+  double clear_height(double radius) const
+  {
+    return plane_ + max_height_ + (radius + bed_radius_) * (1.0 + 2.0 * kTouchTolerance);
   }
 
   long count() const { return static_cast<long>(heights_.size()); }
@@ -224,16 +238,13 @@ class BedRow {
   BedSurface surface(double x, double radius) const
   {
     const double reach = radius + bed_radius_;
-    const long kmin = static_cast<long>(std::floor((x - reach - origin_) / spacing_));
-    const long kmax = static_cast<long>(std::ceil((x + reach - origin_) / spacing_));
     BedSurface best{-std::numeric_limits<double>::infinity(), Vec3(0.0, 1.0, 0.0)};
-    for (long k = kmin; k <= kmax; k++) {
-      const Vec3 c = centre(k);
+    for_nearby(x, reach, [&](const Vec3 &c) {
       const double dx = x - c[0];
-      if (std::fabs(dx) >= reach) continue;
+      if (std::fabs(dx) >= reach) return;
       const double height = c[1] + std::sqrt(reach * reach - dx * dx);
       if (height > best.height) best = {height, Vec3(dx / reach, (height - c[1]) / reach, 0.0)};
-    }
+    });
     return best;
   }
 
@@ -246,6 +257,7 @@ class BedRow {
   }
 
   double origin_ = 0.0, spacing_ = 1.0, plane_ = 0.0, bed_radius_ = 0.5;
+  double max_height_ = 0.0;    // at least the plane: a conservative clear height
   std::vector<double> heights_{0.0};
 };
 

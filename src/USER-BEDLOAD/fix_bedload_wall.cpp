@@ -467,6 +467,8 @@ template <class BED> void FixBedloadWall::resolve_contacts(const BED &bed)
           vh = BEDLOAD::without_inward_velocity(vh, touch);
         }
       }
+    } else if (std::min(x0[1], x1[1]) > bed.clear_height(r)) {
+      // clear of the bed over the whole chord: nothing to search (most flying grains)
     } else {
       double s_a = 0.0;    // fraction of the step at the start of the current chord
       Vec3 xa = x0, wa = v0, xb = x1;
@@ -511,7 +513,8 @@ template <class BED> void FixBedloadWall::resolve_contacts(const BED &bed)
     }
 
     // never end a step inside or below the bed: place the grain on its surface
-    const BEDLOAD::BedTouch touch = bed.settle(x1, r);
+    const BEDLOAD::BedTouch touch = x1[1] > bed.clear_height(r) ? BEDLOAD::BedTouch()
+                                                                : bed.settle(x1, r);
     if (touch.count > 0 && touch.position != x1) {
       if (s_i[COL_STATE] != STATE_RESTING) {
         step_projected++;

@@ -377,7 +377,6 @@ void PairBedloadRestitution::compute(int eflag, int vflag)
       const double ma = a_moves ? inertial_mass(a) : 1.0, mb = b_moves ? inertial_mass(b) : 1.0;
       const double share_a = b_moves ? (a_moves ? mb / (ma + mb) : 0.0) : 1.0;
       const double share_b = 1.0 - share_a;
-      Vec3 da = Vec3::Zero(), db = Vec3::Zero();    // changes of x (collision: of v too)
       if (kind == EVENT_COLLIDE) {
         const Vec3 w(v[a][0] - v[b][0], v[a][1] - v[b][1], v[a][2] - v[b][2]);
         // the change of the relative velocity, shared out by inertial mass
@@ -407,8 +406,7 @@ void PairBedloadRestitution::compute(int eflag, int vflag)
         const double reach = atom->radius[a] + atom->radius[b];
         const Vec3 r(x[a][0] - x[b][0], x[a][1] - x[b][1], x[a][2] - x[b][2]);
         const double excess = reach * (1.0 - overlap_tolerance) - r.norm();
-        da = (share_a * excess) * n;
-        db = -(share_b * excess) * n;
+        const Vec3 da = (share_a * excess) * n, db = -(share_b * excess) * n;
         for (int k = 0; k < 3; k++) {
           if (a < nlocal) x[a][k] += da[k];
           if (b < nlocal) x[b][k] += db[k];
