@@ -15,5 +15,7 @@ BEDLOAD_FIX("bedload/wall", FixBedloadWall,
             "statistics (MODEL.md section 2)")
 BEDLOAD_FIX("bedload/collisions", FixBedloadCollisions,
             "grain-grain collision statistics: per-atom counts, collision height PDF, events")
+BEDLOAD_FIX("bedload/converge", FixBedloadConverge,
+            "block-by-block convergence of binned running statistics, optional stop")
 BEDLOAD_PAIR("bedload/restitution", PairBedloadRestitution,
              "hard-sphere grain-grain collisions with restitution e_p, f_p (MODEL.md Eqs. 4-6)")
