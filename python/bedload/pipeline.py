@@ -65,7 +65,8 @@ def steps_of(case, settings):
     """(spin-up steps, block steps, most steps) as in.bedload computes them."""
     dt = settings.dt_factor * case.dt_eq7
     block = SAMPLE_EVERY * max(1, round(settings.block / dt / SAMPLE_EVERY))
-    return round(settings.spinup / dt), block, settings.blocks * block
+    spinup = block * math.ceil(settings.spinup / (block * dt) - 1e-9)
+    return spinup, block, settings.blocks * block
 
 
 # -- stage 2 start: grains placed by p(y) -----------------------------------------------------
