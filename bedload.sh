@@ -3,7 +3,9 @@
 # idempotent: it installs the Debian packages it needs (root only for apt-get), fetches
 # Debian's LAMMPS source, configures and builds with CMake, then runs.
 #
-#   ./bedload.sh run     the main job (for now: the drag, wall and pair examples, with results)
+#   ./bedload.sh run     the main job: the five Table 1 runs, single and multi, to convergence,
+#                        with the report (results/report.md); --quick for a one-minute version,
+#                        other options: ./bedload.sh run --help
 #   ./bedload.sh test    the whole test suite: C++ unit tests (CTest) and pytest, through
 #                        lmp_bedload, `plugin load` (builds LAMMPS with PLUGIN) and an
 #                        in-tree LAMMPS build
@@ -24,22 +26,9 @@ build_package() {
 
 run_main_job() {
   build_package
-  echo "== BEDLOAD: drag example (examples/drag/in.drag) with lmp_bedload"
-  cd "$repo/examples/drag"
-  "$build/lmp_bedload" -in in.drag -log log.drag -screen none
-  grep '^BEDLOAD' log.drag
-  echo "== BEDLOAD: wall example (examples/wall/in.wall), Table 1 runs 1, 3, 5"
-  cd "$repo/examples/wall"
-  for run in 1 3 5; do
-    "$build/lmp_bedload" -in in.wall -var bl_run "$run" -log "log.wall.$run" -screen none
-    grep '^BEDLOAD' "log.wall.$run"
-  done
-  echo "== BEDLOAD: pair bedload/restitution next to pair granular (examples/pair/in.compare)"
-  cd "$repo/examples/pair"
-  for model in restitution granular; do
-    "$build/lmp_bedload" -in in.compare -var model "$model" -log "log.$model" -screen none
-    grep '^BEDLOAD' "log.$model"
-  done
+  echo "== BEDLOAD main job: Table 1 runs 1-5, single and multi (python/bedload/pipeline.py)"
+  cd "$repo"
+  PYTHONPATH="$repo/python" "$python" -m bedload.pipeline "$@"
 }
 
 run_tests() {
@@ -64,8 +53,8 @@ run_tests() {
 }
 
 case "${1:-}" in
-  run) run_main_job ;;
+  run) shift; run_main_job "$@" ;;
   test) shift; run_tests "$@" ;;
   build) build_package; echo "built: $build/lmp_bedload $build/libbedload.so $build/bedloadplugin.so" ;;
-  *) echo "usage: $0 run | test [pytest args] | build" >&2; exit 2 ;;
+  *) echo "usage: $0 run [--quick] [pipeline options] | test [pytest args] | build" >&2; exit 2 ;;
 esac

@@ -16,6 +16,8 @@ progress line shows each one. The report (report.md, figures/) follows.
 """
 
 import argparse
+import gzip
+import shutil
 import math
 import os
 import subprocess
@@ -37,17 +39,17 @@ SAMPLE_EVERY = 10    # steps between samples of fix ave/chunk (in.bedload)
 @dataclass(frozen=True)
 class Settings:
     runs: tuple = model.RUNS
-    single_grains: int = 400      # stage 1: non-interacting grains
+    single_grains: int = 2000     # stage 1: non-interacting grains
     single_length: int = 400      # stage 1: periodic length (grain diameters)
-    grains: int = 1000            # stage 2: target grain count N (the MPM rate sets L)
+    grains: int = 5000            # stage 2: target grain count N (the MPM rate sets L)
     block: float = 1.0            # block length (simulated s)
-    blocks: int = 40              # most blocks per stage
+    blocks: int = 60              # most blocks per stage
     spinup: float = 1.0           # simulated s before statistics start
-    tolerance: float = 0.01       # fix bedload/converge: L1 change of p(y), relative of u_p(y)
+    tolerance: float = 0.001      # fix bedload/converge: L1 change of p(y), relative of u_p(y)
     dt_factor: float = 1.0        # time step / Eq. 7 step
-    dump_time: float = 0.05       # s between frames of the full dump
+    dump_time: float = 0.1        # s between frames of the full dump
     trace_time: float = 2.0       # s of every-step trace of the first grains
-    traced: int = 16
+    traced: int = 40
     seed: int = 20241
     jobs: int = 0                 # simultaneous LAMMPS jobs (0: one per core)
     runner: str = "lmp_bedload"
@@ -173,7 +175,8 @@ class Job:
         text = f"{self.name}: {100 * f:3.0f}%"
         if self.started and not self.finished and f > 0.02:
             left = (time.time() - self.started) * (1 - f) / f
-            text += f" block {block}, ~{format_seconds(left)} left"
+            # the run stops at convergence, usually before its last block: an upper bound
+            text += f" block {block}, at most {format_seconds(left)} left"
         return text
 
 
@@ -235,6 +238,18 @@ class Progress:
             self.stream.flush()
 
 
+def compress(path):
+    """Replace an event file by its gzip-compressed copy (path + .gz); the readers take both."""
+    path = Path(path)
+    if not path.exists():
+        return None
+    target = path.with_name(path.name + ".gz")
+    with open(path, "rb") as source, gzip.open(target, "wb", compresslevel=1) as sink:
+        shutil.copyfileobj(source, sink, 1 << 20)
+    path.unlink()
+    return target
+
+
 def run_job(job, settings, progress):
     job.directory.mkdir(parents=True, exist_ok=True)
     args = runner.command(settings.runner, SCRIPT, variables=job.variables,
@@ -250,6 +265,8 @@ def run_job(job, settings, progress):
         log = job.directory / "log.lammps"
         tail = log.read_text()[-3000:] if log.exists() else proc.stdout[-3000:]
         raise RuntimeError(f"{job.name} failed: {' '.join(args)}\n{tail}\n{proc.stderr[-2000:]}")
+    for name in ("wall.events", "collisions.events"):
+        compress(job.directory / name)
     summary = stats.read_summary(job.directory / "summary.txt")
     summary["wall_seconds"] = job.finished - job.started
     (job.directory / "wall_seconds.txt").write_text(f"{summary['wall_seconds']:.3f}\n")
@@ -298,7 +315,7 @@ def multi_stage(case, settings, out, progress, single_summary):
     return run_job(job, settings, progress)
 
 
-def run_all(settings, out, stream=sys.stderr):
+def run_all(settings, out, stream=sys.stderr, progress_every=10.0):
     """Both stages of every run in settings.runs; returns {run: {mode: summary}}."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
@@ -306,7 +323,7 @@ def run_all(settings, out, stream=sys.stderr):
         "\n".join(f"{k} {v}" for k, v in asdict(settings).items()) + "\n")
     workers = settings.jobs or os.cpu_count() or 1
     results = {run: {} for run in settings.runs}
-    with Progress(stream) as progress, ThreadPoolExecutor(workers) as pool:
+    with Progress(stream, progress_every) as progress, ThreadPoolExecutor(workers) as pool:
         progress.expected = 2 * len(settings.runs)
 
         def both(run):

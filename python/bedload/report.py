@@ -6,6 +6,7 @@ figures, from the files the two stages wrote (bedload.pipeline).
     st = report.collect("results", 3)                   # RunStatistics of run 3
 """
 
+import os
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -71,14 +72,14 @@ def collect_mode(directory):
     profile_offline = stats.offline_profile(directory / "grains.dump.gz", profile.edges,
                                             first_step=profile.first_sample_step)
     wall_online = stats.online_wall_pdfs(directory / "wall_hist.txt")
-    wall_offline, samples = stats.offline_wall_pdfs(directory / "wall.events", wall_online)
+    wall_offline, samples = stats.offline_wall_pdfs(directory / "wall.events.gz", wall_online)
     trace = stats.trajectories(directory / "trace.dump")
     data = ModeStatistics(summary, profile, profile_offline, wall_online, wall_offline, samples,
                           stats.read_converge(directory / "converge.txt"), trace)
     if (directory / "collisions_hist.txt").exists():
         data.collision_online = stats.online_collision_pdf(directory / "collisions_hist.txt")
         data.collision_offline, data.collisions = stats.offline_collision_pdf(
-            directory / "collisions.events", data.collision_online)
+            directory / "collisions.events.gz", data.collision_online)
         if trace:
             steps = np.concatenate([t[:, 0] for t in trace.values()])
             found = stats.collision_in_trace(data.collisions, steps, set(trace))
@@ -132,7 +133,11 @@ def write_report(out, settings, results=None):
     out = Path(out)
     figures = out / "figures"
     figures.mkdir(parents=True, exist_ok=True)
-    runs = [(run, collect(out, run)) for run in settings.runs]
+    # the runs' statistics side by side, one process per core (parsing dominates)
+    from concurrent.futures import ProcessPoolExecutor
+    with ProcessPoolExecutor(min(len(settings.runs), os.cpu_count() or 1)) as pool:
+        collected = list(pool.map(collect, [out] * len(settings.runs), settings.runs))
+    runs = list(zip(settings.runs, collected))
     runs = [(run, st) for run, st in runs if st.modes]
     made = [
         ("Mean grain velocity just before and just after bed contacts",

@@ -14,6 +14,7 @@ Every PDF here is a probability density over its bins (counts / (in-range sample
 width)), so it integrates to 1 over its range; `integral` checks it.
 """
 
+import gzip
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -174,8 +175,13 @@ def read_converge(path):
 
 def read_collision_events(path):
     """fix bedload/collisions' event file: dict of arrays keyed by COLLISION_COLUMNS."""
-    data = np.loadtxt(path, comments="#", ndmin=2)
-    data = data.reshape(-1, len(COLLISION_COLUMNS))
+    opener = gzip.open if str(path).endswith(".gz") else open
+    with opener(path, "rt") as stream:
+        fields = " ".join(line for line in stream if not line.startswith("#")).split()
+    if len(fields) % len(COLLISION_COLUMNS):
+        raise StatsFormatError(f"{path}: {len(fields)} values are not rows of "
+                               f"{len(COLLISION_COLUMNS)}")
+    data = np.array(fields, dtype=float).reshape(-1, len(COLLISION_COLUMNS))
     return {name: data[:, k] for k, name in enumerate(COLLISION_COLUMNS)}
 
 

@@ -1,0 +1,379 @@
+"""The main job (issue 5): examples/bedload/in.bedload, fix bedload/converge and the
+two-stage pipeline with its statistics and report, on quick settings.
+
+Tolerances: PDFs integrate to 1 within 1% (the issue's requirement); the styles'
+histograms and the offline ones from the same event files agree to 1e-9 (they bin the
+same events; printed with 15 digits); p(y) online (every 10 steps) and offline (dump
+frames) agree within 3x the L1 distance their sampling errors explain.
+"""
+
+import io
+import math
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from conftest import REPO, expect_lammps_error
+from bedload import model, pipeline, report, runner, stats
+from bedload.dump import DumpFile
+
+SCRIPT = REPO / "examples" / "bedload" / "in.bedload"
+POTENTIALS = REPO / "potentials"
+QUICK = pipeline.QUICK
+
+
+@pytest.fixture(scope="module")
+def run3(tmp_path_factory):
+    """Both stages of run 3 on the quick settings, and the report."""
+    out = tmp_path_factory.mktemp("main_job")
+    stream = io.StringIO()
+    settings = replace(QUICK, runs=(3,))
+    results = pipeline.run_all(settings, out, stream=stream, progress_every=0.2)
+    path = report.write_report(out, settings, results)
+    return out, results, report.collect(out, 3), path, stream.getvalue()
+
+
+def test_pipeline_writes_every_file_and_the_report(run3):
+    out, results, _, path, _ = run3
+    for mode in ("single", "multi"):
+        folder = pipeline.stage_dir(out, 3, mode)
+        for name in ("log.lammps", "profile.txt", "converge.txt", "wall.events.gz",
+                     "wall_hist.txt", "grains.dump.gz", "trace.dump", "summary.txt"):
+            assert (folder / name).stat().st_size > 0, (mode, name)
+    multi = pipeline.stage_dir(out, 3, "multi")
+    for name in ("init.data", "collisions.events.gz", "collisions_hist.txt"):
+        assert (multi / name).stat().st_size > 0, name
+    text = path.read_text()
+    figures = sorted((out / "figures").glob("*.png"))
+    assert len(figures) == 9
+    for figure in figures:
+        assert figure.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+        assert f"figures/{figure.name}" in text
+    assert "| 3 |" in text and "Wong-Parker" in text and "MPM" in text
+
+
+def test_statistics_are_finite_and_normalised(run3):
+    _, results, st, _, _ = run3
+    for mode, data in st.modes.items():
+        assert abs(data.profile.integral() - 1) < 0.01, mode
+        assert abs(data.profile_offline.integral() - 1) < 0.01, mode
+        for q in stats.WALL_QUANTITIES:
+            for pdf in (data.wall_online[q], data.wall_offline[q]):
+                assert np.all(np.isfinite(pdf.density)), (mode, q)
+                assert abs(pdf.integral() - 1) < 0.01, (mode, q, pdf.integral())
+        for key in ("u_in", "v_in", "u_out", "v_out", "hop_length", "hop_height", "u_mean",
+                    "q_b", "collision_rate"):
+            assert math.isfinite(data.summary[key]), (mode, key)
+        assert data.summary["contacts"] > 100 and data.summary["hops"] > 100
+        assert data.summary["out_of_range"] / data.summary["contacts"] < 0.01
+    multi = st.modes["multi"]
+    assert abs(multi.collision_online.integral() - 1) < 0.01
+    assert abs(multi.collision_offline.integral() - 1) < 0.01
+    assert multi.summary["collisions"] > 100
+    # stage 1 has no collisions
+    assert st.modes["single"].summary["collisions"] == 0
+
+
+def test_online_and_offline_statistics_agree(run3):
+    _, _, st, _, _ = run3
+    for mode, data in st.modes.items():
+        a = data.agreement()
+        assert a["wall_l1_max"] < 1e-9, (mode, a)
+        assert a["pdf_l1"] < 3 * a["pdf_l1_sampling"], (mode, a)
+        # the same events, the same means
+        for q in ("u_in", "v_in", "u_out", "v_out", "angle_in", "angle_out"):
+            assert data.wall_samples[q].mean() == pytest.approx(data.summary[q], rel=1e-9,
+                                                                  abs=1e-9), (mode, q)
+        # u_p(y) weighted by p(y): within 2% of each other
+        on, off = stats.coarsen(data.profile, 5), stats.coarsen(data.profile_offline, 5)
+        w = on.pdf / on.pdf.sum()
+        assert np.sum(w * np.abs(on.u - off.u)) / np.sum(w * np.abs(on.u)) < 0.02, mode
+    multi = st.modes["multi"]
+    assert multi.agreement()["collision_l1"] < 1e-9
+    assert multi.collisions["y"].size == multi.summary["collisions"]
+
+
+def test_multi_stage_conserves_the_grains_it_was_given(run3):
+    out, results, st, _, _ = run3
+    multi_dir = pipeline.stage_dir(out, 3, "multi")
+    header = (multi_dir / "init.data").read_text().splitlines()[2]
+    placed = int(header.split()[0])
+    counts = {frame.natoms for frame in DumpFile(multi_dir / "grains.dump.gz")}
+    assert counts == {placed} and st.modes["multi"].summary["grains"] == placed
+    # N = n L W from the single stage's mean velocity and the MPM rate (MODEL.md 4)
+    case = model.case(3)
+    u_mean = st.modes["single"].summary["u_mean"]
+    n, length = model.control_volume(case, u_mean, QUICK.grains)
+    assert (n, length) == (placed, pytest.approx(st.modes["multi"].summary["length"]))
+    per_area = case.grains_per_area(u_mean)
+    assert placed == round(per_area * length * case.d)
+
+
+def test_stage_two_starts_from_the_single_stage_profile(run3):
+    out, _, st, _, _ = run3
+    case = model.case(3)
+    init = (pipeline.stage_dir(out, 3, "multi") / "init.data").read_text().splitlines()
+    atoms = init.index("Atoms # sphere")
+    velocities = init.index("Velocities")
+    rows = np.array([line.split() for line in init[atoms + 2:velocities - 1]], dtype=float)
+    x, y = rows[:, 4], rows[:, 5]
+    # no overlap between grains (periodic in x) or with the regular bed grains
+    dx = x[:, None] - x[None, :]
+    dx -= np.round(dx / (st.modes["multi"].summary["length"])) * st.modes["multi"].summary["length"]
+    dist = np.hypot(dx, y[:, None] - y[None, :]) + np.eye(len(x)) * 1e9
+    assert dist.min() >= case.d * (1 - 1e-9)
+    bed_x = case.d / 2 + np.round((x - case.d / 2) / case.d) * case.d
+    assert np.hypot(x - bed_x, y).min() >= case.d * (1 - 1e-9)
+    # heights follow p(y) of the single stage: mean height within 4 standard errors
+    prof = st.modes["single"].profile
+    w = prof.pdf * stats.bin_widths(prof.centres)
+    mean = np.sum(w * prof.centres)
+    spread = math.sqrt(np.sum(w * (prof.centres - mean) ** 2))
+    assert abs(y.mean() - mean) < 4 * spread / math.sqrt(len(y))
+
+
+def test_progress_display_shows_percent_and_time_left(run3):
+    _, _, _, _, shown = run3
+    assert "[1/2] run 3 single:" in shown and "[2/2] run 3 multi:" in shown
+    progress_lines = [line for line in shown.splitlines() if "done," in line]
+    assert progress_lines, shown
+    assert any("%" in line for line in progress_lines)
+    assert any("left" in line for line in progress_lines), progress_lines
+
+
+@pytest.fixture(scope="module")
+def singles(tmp_path_factory):
+    """Stage 1 of all five runs on the quick settings."""
+    out = tmp_path_factory.mktemp("singles")
+    settings = QUICK
+    from concurrent.futures import ThreadPoolExecutor
+    with pipeline.Progress(io.StringIO()) as progress, ThreadPoolExecutor(2) as pool:
+        progress.expected = 5
+        jobs = {run: pool.submit(pipeline.single_stage, model.case(run), settings, out, progress)
+                for run in model.RUNS}
+        return out, {run: job.result() for run, job in jobs.items()}
+
+
+def test_single_mode_hops_grow_with_the_shields_number(singles):
+    _, results = singles
+    lengths = [results[run]["hop_length"] for run in model.RUNS]
+    heights = [results[run]["hop_height"] for run in model.RUNS]
+    assert all(b > a for a, b in zip(lengths, lengths[1:])), lengths
+    assert all(b > a for a, b in zip(heights, heights[1:])), heights
+    velocities = [results[run]["u_mean"] for run in model.RUNS]
+    assert all(b > a for a, b in zip(velocities, velocities[1:])), velocities
+
+
+# margin of the upper velocity bound: a grain falling from the top of its hop keeps the
+# speed it had there, so it passes the flow at its current height by up to the flow's
+# increase over its descent; measured: at most 0.21 u_top (u_top = U at the highest grain)
+# over the five runs on quick and on 1000-grain settings. Stated margin: 0.3 u_top.
+VELOCITY_MARGIN = 0.3
+
+
+def test_single_mode_grain_velocities_stay_between_zero_and_the_flow(singles):
+    out, _ = singles
+    for run in model.RUNS:
+        case = model.case(run)
+        frames = list(DumpFile(pipeline.stage_dir(out, run, "single") / "grains.dump.gz"))
+        y = np.concatenate([f["y"] for f in frames])
+        u = np.concatenate([f["vx"] for f in frames])
+        u_top = float(case.flow_velocity(y.max()))
+        assert u.min() >= 0.0, (run, u.min())       # measured: > 0.11 u_top
+        excess = u - case.flow_velocity(y)
+        assert excess.max() <= VELOCITY_MARGIN * u_top, (run, excess.max(), u_top)
+        # mean profile: between 0 and the flow at every height with grains
+        prof = stats.online_profile(pipeline.stage_dir(out, run, "single") / "profile.txt")
+        seen = prof.pdf * stats.bin_widths(prof.centres) > 1e-3
+        assert np.all(prof.u[seen] > 0), run
+        assert np.all(prof.u[seen] < case.flow_velocity(prof.centres[seen])), run
+
+
+# -- the input script through every runner, and fix bedload/converge ------------------------
+
+def small_variables(tmp_path, mode="multi", **extra):
+    variables = {"bl_potentials": POTENTIALS, "bl_run": 4, "mode": mode, "grains": 40,
+                 "length": 60, "block": 0.2, "blocks": 3, "spinup": 0.2, "out": tmp_path,
+                 "trace_time": 0.1, "dump_time": 0.05}
+    variables.update(extra)
+    return variables
+
+
+def test_input_script_runs_unchanged_with_every_runner(lammps_runner, tmp_path):
+    proc = runner.run(lammps_runner, SCRIPT, variables=small_variables(tmp_path),
+                      extra_args=("-log", str(tmp_path / "log.lammps"), "-screen", "none"))
+    summary = stats.read_summary(tmp_path / "summary.txt")
+    assert summary["grains"] == 40 and summary["mode"] == "multi"
+    assert summary["dt"] == pytest.approx(model.case(4).dt_eq7, rel=1e-12)
+    assert summary["collisions"] > 0 and summary["contacts"] > 0
+    # the three builds give the same numbers (the reference is lmp_bedload's)
+    reference = tmp_path.parent / "reference_summary.txt"
+    if lammps_runner == "lmp_bedload":
+        reference.write_text((tmp_path / "summary.txt").read_text())
+    elif reference.exists():
+        assert (tmp_path / "summary.txt").read_text() == reference.read_text()
+
+
+def test_input_script_runs_from_python(tmp_path):
+    import bedload
+    variables = small_variables(tmp_path, mode="single")
+    args = ["-log", "none", "-screen", "none", "-nocite"]
+    for name, value in variables.items():
+        args += ["-var", name, str(value)]
+    lmp = bedload.lammps(cmdargs=args)
+    try:
+        lmp.file(str(SCRIPT))
+        assert lmp.get_natoms() == 40
+    finally:
+        lmp.close()
+    summary = stats.read_summary(tmp_path / "summary.txt")
+    assert summary["collisions"] == 0 and summary["hops"] > 0
+
+
+def test_time_step_is_eq7_unless_overridden(tmp_path):
+    factor = tmp_path / "factor"
+    factor.mkdir()
+    runner.run("lmp_bedload", SCRIPT, variables=small_variables(factor, mode="single",
+                                                                dt_factor=4))
+    assert stats.read_summary(factor / "summary.txt")["dt"] == pytest.approx(
+        4 * model.case(4).dt_eq7, rel=1e-12)
+    explicit = tmp_path / "explicit"
+    explicit.mkdir()
+    runner.run("lmp_bedload", SCRIPT, variables=small_variables(explicit, mode="single",
+                                                                dt=2.5e-4))
+    assert stats.read_summary(explicit / "summary.txt")["dt"] == 2.5e-4
+
+
+def test_converge_stops_the_run_and_reports_the_changes(tmp_path):
+    runner.run("lmp_bedload", SCRIPT, variables=small_variables(
+        tmp_path, mode="single", blocks=50, tolerance=0.05, grains=200))
+    summary = stats.read_summary(tmp_path / "summary.txt")
+    table = stats.read_converge(tmp_path / "converge.txt")
+    assert summary["converged"] == 1
+    assert summary["blocks"] < 49          # stopped before the 50 blocks asked for
+    assert table[-1, 4] == 1 and np.all(table[:-2, 4] == 0)
+    assert np.all(table[-2:, 2] < 0.05) and np.all(table[-2:, 3] < 0.05)
+    # the changes it reports are those of the fix ave/chunk blocks it read
+    blocks = stats.read_chunk_blocks(tmp_path / "profile.txt")
+    for row in table:
+        k = int(row[1])
+        new, old = blocks[k], blocks[k - 1]
+        p_new, p_old = new.count / new.count.sum(), old.count / old.count.sum()
+        assert row[2] == pytest.approx(np.abs(p_new - p_old).sum(), rel=1e-4, abs=1e-9)
+        w = new.count
+        change = np.sum(w * np.abs(new.values["vx"] - old.values["vx"])) / np.sum(
+            w * np.abs(new.values["vx"]))
+        assert row[3] == pytest.approx(change, rel=1e-3, abs=1e-6)
+
+
+def test_converge_stop_ends_only_its_own_run(tmp_path):
+    script = tmp_path / "in.two_runs"
+    script.write_text(f"""
+units cgs
+dimension 2
+boundary p f p
+atom_style sphere
+region box block 0 10 0 10 -0.25 0.25
+create_box 1 box
+create_atoms 1 single 5 5 0
+set type 1 diameter 0.5
+compute layers all chunk/atom bin/1d y 0.0 1.0 units box
+fix prof all ave/chunk 1 10 10 layers vx ave running
+fix conv all bedload/converge 10 prof pdf 2 profile 3 tolerance 0.1 stop yes
+fix nve all nve/sphere
+fix 2d all enforce2d
+timestep 0.001
+run 1000
+print "FIRST $(step) $(f_conv[4]) $(f_conv[5])"
+run 100
+print "SECOND $(step)"
+""")
+    proc = runner.run("lmp_bedload", script)
+    # a resting grain: no change from the second comparison on; converged after 2 blocks
+    assert "FIRST 30 1 30" in proc.stdout
+    assert "SECOND 130" in proc.stdout
+
+
+@pytest.mark.parametrize("line, fragment", [
+    ("fix conv all bedload/converge 10 prof profile 3", "keyword 'pdf' is required"),
+    ("fix conv all bedload/converge 0 prof pdf 2", "block length N must be >= 1"),
+    ("fix conv all bedload/converge 10 prof pdf 0", "keyword 'pdf' needs a column >= 1"),
+    ("fix conv all bedload/converge 10 prof pdf 2 tolerance 0", "needs a value > 0"),
+    ("fix conv all bedload/converge 10 prof pdf 2 blocks 0", "needs a count >= 1"),
+    ("fix conv all bedload/converge 10 prof pdf 2 stop maybe", "needs yes or no"),
+    ("fix conv all bedload/converge 10 prof pdf 2 colour red", "unknown keyword 'colour'"),
+    ("fix conv all bedload/converge 10 nothere pdf 2", "no fix with ID nothere"),
+    ("fix conv all bedload/converge 15 prof pdf 2", "not a multiple of fix prof"),
+    ("fix conv all bedload/converge 10 prof pdf 9", "fix prof has 3 columns, column 9"),
+])
+def test_converge_bad_input_names_the_keyword(tmp_path, line, fragment):
+    script = tmp_path / "in.bad"
+    script.write_text(f"""
+units cgs
+dimension 2
+boundary p f p
+atom_style sphere
+region box block 0 10 0 10 -0.25 0.25
+create_box 1 box
+create_atoms 1 single 5 5 0
+compute layers all chunk/atom bin/1d y 0.0 1.0 units box
+fix prof all ave/chunk 1 10 10 layers vx ave running
+{line}
+run 10
+""")
+    expect_lammps_error("lmp_bedload", script, fragment)
+
+
+def test_converge_must_follow_the_fix_it_reads(tmp_path):
+    script = tmp_path / "in.order"
+    script.write_text("""
+units cgs
+dimension 2
+boundary p f p
+atom_style sphere
+region box block 0 10 0 10 -0.25 0.25
+create_box 1 box
+create_atoms 1 single 5 5 0
+compute layers all chunk/atom bin/1d y 0.0 1.0 units box
+fix prof all ave/chunk 1 10 10 layers vx ave running
+fix conv all bedload/converge 10 prof pdf 2
+unfix prof
+fix prof all ave/chunk 1 10 10 layers vx ave running
+run 10
+""")
+    expect_lammps_error("lmp_bedload", script, "define it after fix prof")
+
+
+def test_mode_must_be_single_or_multi(tmp_path):
+    proc = runner.run("lmp_bedload", SCRIPT, variables=small_variables(tmp_path, mode="both"),
+                      check=False)
+    assert proc.returncode != 0
+    assert "variable mode must be single or multi, got both" in proc.stdout
+
+
+# -- the readers of the statistics files ----------------------------------------------------
+
+def test_chunk_reader_rejects_a_cut_block(run3, tmp_path):
+    out = run3[0]
+    text = (pipeline.stage_dir(out, 3, "single") / "profile.txt").read_text().splitlines()
+    cut = tmp_path / "profile.txt"
+    cut.write_text("\n".join(text[:-3]) + "\n")
+    with pytest.raises(stats.StatsFormatError, match="rows"):
+        stats.read_chunk_blocks(cut)
+    bad = tmp_path / "bad.txt"
+    bad.write_text("# Chunk Coord1 Ncount vx\n1 2\n")
+    with pytest.raises(stats.StatsFormatError, match="step chunks total"):
+        stats.read_chunk_blocks(bad)
+
+
+def test_model_rates_match_their_formulas():
+    case = model.case(1)
+    t = 9.4 ** 2 / (1.6 * 980 * 0.5)
+    scale = math.sqrt(1.6 * 980 * 0.5 ** 3)
+    assert case.taustar_computed == pytest.approx(t, rel=1e-12)
+    assert case.mpm_rate() == pytest.approx(8 * (t - 0.047) ** 1.5 * scale, rel=1e-12)
+    assert case.wong_parker_rate() == pytest.approx(3.97 * (t - 0.0495) ** 1.5 * scale, rel=1e-12)
+    assert case.dt_eq7 == pytest.approx(3.17e-2 * (1 - 2.09 * 0.11 + 2.03 * 0.11 ** 2) * 0.5 / 9.4)
+    assert float(case.flow_velocity(0.5)) == pytest.approx(9.4 / 0.4 * math.log(30), rel=1e-12)
+    assert float(case.flow_velocity(0.001)) == 0.0
