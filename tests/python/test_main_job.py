@@ -133,13 +133,33 @@ def test_stage_two_starts_from_the_single_stage_profile(run3):
     assert abs(y.mean() - mean) < 4 * spread / math.sqrt(len(y))
 
 
-def test_progress_display_shows_percent_and_time_left(run3):
+def test_progress_display_reports_each_stage(run3):
     _, _, _, _, shown = run3
     assert "[1/2] run 3 single:" in shown and "[2/2] run 3 multi:" in shown
-    progress_lines = [line for line in shown.splitlines() if "done," in line]
-    assert progress_lines, shown
-    assert any("%" in line for line in progress_lines)
-    assert any("left" in line for line in progress_lines), progress_lines
+    assert "converged" in shown and "wall" in shown
+
+
+def test_progress_line_gives_percent_block_and_time_left(tmp_path):
+    """A job's progress comes from the thermo lines of its log: percent of the most steps,
+    the block it is in, and an upper bound of the time left."""
+    job = pipeline.Job(3, "multi", tmp_path, {}, total_steps=1000, block_steps=100,
+                       spinup_steps=100)
+    (tmp_path / "log.lammps").write_text(
+        "thermo_style custom step time v_N\n   Step Time v_N\n       0  0  100\n"
+        "     550  0.4  100\n")
+    job.started = __import__("time").time() - 10.0
+    stream = io.StringIO()
+    progress = pipeline.Progress(stream, every=0.05)
+    progress.expected = 2
+    with progress:
+        progress.add(job)
+        __import__("time").sleep(0.3)
+        progress.finish(job, "run 3 multi: done")
+    lines = [line for line in stream.getvalue().splitlines() if "done," in line]
+    assert lines, stream.getvalue()
+    # 550 of 1100 steps: 50%, block 4 after the spin-up; 10 s for half: at most 0:10 left
+    assert "run 3 multi:  50% block 4, at most 0:10 left" in lines[-1]
+    assert "[1/2] run 3 multi: done" in stream.getvalue()
 
 
 @pytest.fixture(scope="module")
