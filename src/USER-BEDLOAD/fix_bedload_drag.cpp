@@ -22,6 +22,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <limits>
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
@@ -44,7 +45,7 @@ FixBedloadDrag::FixBedloadDrag(LAMMPS *lmp, int narg, char **arg) :
     weight_on(false), gravity(0.0), weight_dir(0.0, -1.0, 0.0), flow_style(FLOW_NONE),
     streamwise_axis(0), vertical_axis(1),
     flow_uniform(Vec3::Zero()), flow_var_index{-1, -1, -1}, flow_var_atom{false, false, false},
-    flow_var_value(Vec3::Zero()), dtv(0.0), dtf(0.0), fluid_state(nullptr),
+    flow_var_value(Vec3::Zero()), dtv(0.0), dtf(0.0), fluid_state(nullptr), flow_height(nullptr),
     nmax_state(0), force_local{0, 0, 0, 0, 0, 0}, force_total{0, 0, 0, 0, 0, 0},
     force_reduced(false)
 {
@@ -67,8 +68,10 @@ FixBedloadDrag::FixBedloadDrag(LAMMPS *lmp, int narg, char **arg) :
 
   FixBedloadDrag::grow_arrays(atom->nmax);
   atom->add_callback(Atom::GROW);
-  for (int i = 0; i < atom->nlocal; i++)
+  for (int i = 0; i < atom->nlocal; i++) {
     for (int k = 0; k < 4; k++) fluid_state[i][k] = 0.0;
+    flow_height[i] = std::numeric_limits<double>::quiet_NaN();
+  }
 }
 
 /* ---------------------------------------------------------------------- */
@@ -77,6 +80,7 @@ FixBedloadDrag::~FixBedloadDrag()
 {
   atom->delete_callback(id, Atom::GROW);
   memory->destroy(fluid_state);
+  memory->destroy(flow_height);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -430,6 +434,20 @@ template <int FLOW> Vec3 FixBedloadDrag::flow_velocity(int i) const
   return flow;
 }
 
+// The log law at the start of a step: the second half of the previous step evaluated
+// it at the same position (nothing moves grains between final_integrate and the next
+// initial_integrate in a run), so reuse it when the stored height is exactly this one
+// (one log per grain and step instead of two; any other change of x recomputes it).
+template <int FLOW> Vec3 FixBedloadDrag::start_flow_velocity(int i) const
+{
+  if (FLOW == FLOW_LOG && flow_height[i] == atom->x[i][vertical_axis]) {
+    Vec3 flow = Vec3::Zero();
+    flow[streamwise_axis] = fluid_state[i][streamwise_axis];
+    return flow;
+  }
+  return flow_velocity<FLOW>(i);
+}
+
 /* ----------------------------------------------------------------------
    per-grain terms of Eq. 1: 1/(m + C_M rho V), the submerged weight (m - rho V) g,
    and the acceleration from every force but drag (other styles' f plus weight)
@@ -472,7 +490,7 @@ template <int FLOW, bool DRAG, bool WEIGHT> void FixBedloadDrag::first_half()
     const Vec3 &accel = grain.accel;
 
     const Vec3 u0(v[i][0], v[i][1], v[i][2]);
-    const Vec3 flow = flow_velocity<FLOW>(i);
+    const Vec3 flow = start_flow_velocity<FLOW>(i);
     double lambda = 0.0;
     if (DRAG)
       lambda = BEDLOAD::drag_beta((flow - u0).norm(), diameter, rho_fluid, nu_fluid, drag_law) *
@@ -531,6 +549,7 @@ template <int FLOW, bool DRAG, bool WEIGHT> void FixBedloadDrag::second_half()
       for (int k = 0; k < 3; k++) drag_sum[k] += beta * slip[k];
     for (int k = 0; k < 3; k++) fluid_state[i][k] = flow[k];
     fluid_state[i][3] = BEDLOAD::particle_reynolds(slip.norm(), diameter, nu_fluid);
+    flow_height[i] = atom->x[i][vertical_axis];
   }
 
   for (int k = 0; k < 3; k++) {
@@ -570,6 +589,7 @@ template <int FLOW> void FixBedloadDrag::store_outputs()
     }
     for (int k = 0; k < 3; k++) fluid_state[i][k] = flow[k];
     fluid_state[i][3] = BEDLOAD::particle_reynolds(slip.norm(), diameter, nu_fluid);
+    flow_height[i] = atom->x[i][vertical_axis];
   }
   force_reduced = false;
 }
@@ -590,6 +610,8 @@ double FixBedloadDrag::compute_vector(int n)
 void FixBedloadDrag::grow_arrays(int nmax)
 {
   memory->grow(fluid_state, nmax, 4, "bedload/drag:fluid_state");
+  memory->grow(flow_height, nmax, "bedload/drag:flow_height");
+  for (int i = nmax_state; i < nmax; i++) flow_height[i] = std::numeric_limits<double>::quiet_NaN();
   array_atom = fluid_state;
   nmax_state = nmax;
 }
@@ -597,11 +619,12 @@ void FixBedloadDrag::grow_arrays(int nmax)
 void FixBedloadDrag::copy_arrays(int i, int j, int /*delflag*/)
 {
   for (int k = 0; k < 4; k++) fluid_state[j][k] = fluid_state[i][k];
+  flow_height[j] = flow_height[i];
 }
 
 double FixBedloadDrag::memory_usage()
 {
-  return 4.0 * nmax_state * sizeof(double);
+  return 5.0 * nmax_state * sizeof(double);
 }
 
 /* ----------------------------------------------------------------------

@@ -71,7 +71,8 @@ class FixBedloadDrag : public Fix {
   double dtv, dtf;
 
   // per-atom output: fluid velocity at the grain centre (3) and particle Reynolds number
-  double **fluid_state;
+  double **fluid_state;    // per grain: flow velocity (3) and Re (the per-atom output)
+  double *flow_height;     // height at which that flow was evaluated (lets the next step reuse it)
   int nmax_state;
 
   // global output: total drag force (3) and total submerged weight (3) on the group
@@ -90,6 +91,7 @@ class FixBedloadDrag : public Fix {
   void check_grains();
   void evaluate_flow_variables();
   template <int FLOW> BEDLOAD::Vec3 flow_velocity(int i) const;
+  template <int FLOW> BEDLOAD::Vec3 start_flow_velocity(int i) const;
   template <int FLOW, bool DRAG, bool WEIGHT> void first_half();
   template <int FLOW, bool DRAG, bool WEIGHT> void second_half();
   template <int FLOW> void store_outputs();
