@@ -1,0 +1,83 @@
+"""Invariants of a BEDLOAD run, read from the files examples/bedload/in.bedload writes;
+shared by the hard-case tests and bench/accuracy_cost.py."""
+
+import math
+
+import numpy as np
+
+from bedload import stats
+from bedload.dump import DumpFile
+from bedload.events import read_wall_events
+
+D = 0.5    # grain and bed grain diameter (cm)
+
+
+def nearest_bed_distance(x, y, d=D, origin=None):
+    """Distance from grain centres to the nearest bed grain centre (regular bed on y = 0)."""
+    origin = d / 2 if origin is None else origin
+    k = np.round((x - origin) / d)
+    best = np.full(x.shape, np.inf)
+    for dk in (-1, 0, 1):
+        best = np.minimum(best, np.hypot(x - (origin + (k + dk) * d), y))
+    return best
+
+
+def nearest_pair_distance(x, y, length):
+    """Smallest centre distance between two grains of one frame (periodic in x)."""
+    order = np.argsort(x)
+    x, y = x[order], y[order]
+    best = np.inf
+    n = x.size
+    # grains within one diameter in x of each other: sort and look ahead (wrapping)
+    xx = np.concatenate([x, x + length])
+    yy = np.concatenate([y, y])
+    for shift in range(1, min(n, 64)):
+        dx = xx[shift:shift + n] - x
+        dy = yy[shift:shift + n] - y
+        close = dx < 2 * D
+        if not close.any():
+            break
+        best = min(best, float(np.hypot(dx[close], dy[close]).min()))
+    return best
+
+
+def invariants(folder, grains):
+    """Everything the hard-case tests assert, measured: dict of numbers."""
+    out = {}
+    summary = stats.read_summary(folder / "summary.txt")
+    out["summary_finite"] = all(math.isfinite(v) for v in summary.values()
+                                if isinstance(v, float))
+    out["summary"] = summary
+    frames = list(DumpFile(folder / "grains.dump.gz"))
+    length = frames[0].box[0, 1] - frames[0].box[0, 0]
+    out["frames"] = len(frames)
+    out["counts"] = sorted({f.natoms for f in frames})
+    out["dump_finite"] = all(np.all(np.isfinite(f.data)) for f in frames)
+    out["bed_gap_min"] = min(float((nearest_bed_distance(f["x"], f["y"]) / D - 1).min())
+                             for f in frames)
+    out["overlap_max"] = max(1 - nearest_pair_distance(f["x"], f["y"], length) / D
+                             for f in frames)
+    contacts, _ = read_wall_events(folder / "wall.events.gz"
+                                   if (folder / "wall.events.gz").exists()
+                                   else folder / "wall.events")
+    ke_in = contacts["u_in"] ** 2 + contacts["v_in"] ** 2
+    ke_out = contacts["u_out"] ** 2 + contacts["v_out"] ** 2
+    out["bed_energy_gain_max"] = float(np.max((ke_out - ke_in) / np.maximum(ke_in, 1e-300))) \
+        if ke_in.size else -1.0
+    coll = folder / "collisions.events"
+    if coll.exists() or coll.with_suffix(".events.gz").exists():
+        ev = stats.read_collision_events(coll if coll.exists() else
+                                         folder / "collisions.events.gz")
+        before = sum(ev[k] ** 2 for k in ("ua", "va", "wa", "ub", "vb", "wb"))
+        after = sum(ev[k] ** 2 for k in ("ua_after", "va_after", "wa_after", "ub_after",
+                                         "vb_after", "wb_after"))
+        out["collisions"] = int(before.size)
+        out["collision_energy_gain_max"] = float(np.max((after - before) /
+                                                        np.maximum(before, 1e-300))) \
+            if before.size else -1.0
+    wall = stats.online_wall_pdfs(folder / "wall_hist.txt")
+    out["wall_pdf_integrals"] = [wall[q].integral() for q in stats.WALL_QUANTITIES
+                                 if np.any(wall[q].density > 0)]
+    out["pdf_integral"] = stats.online_profile(folder / "profile.txt").integral()
+    out["grains"] = grains
+    return out

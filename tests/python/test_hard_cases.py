@@ -1,0 +1,162 @@
+"""Hard cases stay stable (issue 6): dense sheet flow (tau* = 1.0 and 1.5), time steps up
+to 8x Eq. 7, clusters of touching grains, grains at rest on the bed, grains created
+overlapping each other or the bed, stiff drag (response time 0.01 dt), grains faster than
+one diameter per step, and a long run (> 10^6 particle-steps).
+
+Each case runs the main job's input script (examples/bedload/in.bedload) through
+lmp_bedload and asserts, from its outputs (tests/python/hard_cases.py):
+- no NaN or infinity in the summary or any dump frame, the grain count conserved;
+- no grain inside a bed grain: centre at least d (1 - 1e-6) from every bed grain centre;
+- grain overlaps at the end of every dumped step at most the pair style's tolerance (1% of
+  d) plus 1e-6, when the case runs with enough collision rounds (see the dense cases);
+- kinetic energy never gained in a bed contact or a grain-grain collision (relative 1e-12);
+- work per step bounded: rounds per step at most the cap (counted), bed contacts of one
+  grain per step at most maxcontacts (10);
+- the statistics finite and normalised: p(y) and every wall PDF integrate to 1 within 1%.
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+from conftest import REPO
+import hard_cases
+from bedload import runner, stats
+from bedload.dump import DumpFile
+
+SCRIPT = REPO / "examples" / "bedload" / "in.bedload"
+D = hard_cases.D
+OVERLAP_TOLERANCE = 0.01      # pair bedload/restitution's default tolerance
+ROUND_OFF = 1e-6              # of d, for positions printed with 10 digits
+ENERGY_ROUND_OFF = 1e-12
+USTAR_TAU1 = math.sqrt(1.0 * 1.6 * 980 * 0.5)     # 28.0 cm/s: tau* = 1.0
+USTAR_TAU15 = math.sqrt(1.5 * 1.6 * 980 * 0.5)    # 34.3 cm/s: tau* = 1.5
+
+
+def run_case(folder, grains, **variables):
+    settings = {"bl_potentials": REPO / "potentials", "mode": "multi", "grains": grains,
+                "length": 100, "blocks": 3, "block": 0.5, "spinup": 0.5, "trace_time": 0.02,
+                "dump_time": 0.02, "out": folder}
+    settings.update(variables)
+    runner.run("lmp_bedload", SCRIPT, variables=settings,
+               extra_args=("-log", str(folder / "log.lammps"), "-screen", "none"))
+    return hard_cases.invariants(folder, grains)
+
+
+def assert_stable(found, overlap=OVERLAP_TOLERANCE, rounds_cap=100):
+    s = found["summary"]
+    assert found["summary_finite"] and found["dump_finite"]
+    assert found["counts"] == [found["grains"]] and s["grains"] == found["grains"]
+    assert found["bed_gap_min"] >= -ROUND_OFF, found["bed_gap_min"]
+    assert found["overlap_max"] <= overlap + ROUND_OFF, found["overlap_max"]
+    assert found["bed_energy_gain_max"] <= ENERGY_ROUND_OFF
+    if "collisions" in found:
+        assert found["collision_energy_gain_max"] <= ENERGY_ROUND_OFF
+    assert s["rounds_mean"] <= rounds_cap
+    assert s["contacts_per_step_max_mean"] <= 10
+    assert abs(found["pdf_integral"] - 1) < 0.01
+    assert found["wall_pdf_integrals"] and all(abs(v - 1) < 0.01
+                                               for v in found["wall_pdf_integrals"])
+
+
+@pytest.mark.parametrize("dt_factor", [1, 4, 8])
+def test_sheet_flow_tau_1_up_to_8x_the_eq7_step(tmp_path, dt_factor):
+    # 400 grains in 100 d: far denser than the MPM rate's control volume; created at random,
+    # overlapping each other; rounds 1000 (dense sheet flow at 8x needs more than 100)
+    found = run_case(tmp_path, 400, bl_run=5, ustar=USTAR_TAU1, dt_factor=dt_factor, rounds=1000)
+    assert found["summary"]["taustar"] == pytest.approx(1.0, rel=1e-3)
+    assert found["collisions"] > 10000
+    assert_stable(found, rounds_cap=1000)
+
+
+def test_sheet_flow_tau_1_5_at_8x_the_eq7_step(tmp_path):
+    found = run_case(tmp_path, 300, bl_run=5, ustar=USTAR_TAU15, dt_factor=8, rounds=3000)
+    assert found["summary"]["taustar"] == pytest.approx(1.5, rel=1e-3)
+    assert_stable(found, rounds_cap=3000)
+
+
+def write_data(path, positions, length, height, velocities=None):
+    lines = ["BEDLOAD hard case", "", f"{len(positions)} atoms", "1 atom types", "",
+             f"0 {length} xlo xhi", f"{-D} {height} ylo yhi", f"{-D / 2} {D / 2} zlo zhi", "",
+             "Atoms # sphere", ""]
+    lines += [f"{k + 1} 1 {D} 2.6 {x!r} {y!r} 0.0" for k, (x, y) in enumerate(positions)]
+    if velocities is not None:
+        lines += ["", "Velocities", ""]
+        lines += [f"{k + 1} {u!r} {v!r} 0 0 0 0" for k, (u, v) in enumerate(velocities)]
+    path.write_text("\n".join(lines) + "\n")
+
+
+def test_cluster_of_touching_grains_on_the_bed(tmp_path):
+    # three layers of a hexagonal pile: the first in the pockets of the regular bed, every
+    # grain exactly touching its neighbours, in the flow of run 1
+    pocket = D * math.sqrt(3) / 2
+    positions = []
+    for layer in range(3):
+        for k in range(40):
+            positions.append((k * D + layer * D / 2 + 10.0, pocket * (layer + 1)))
+    data = tmp_path / "pile.data"
+    write_data(data, positions, 50.0, 3.19)
+    found = run_case(tmp_path, len(positions), bl_run=1, init=data, length=100)
+    assert_stable(found)
+
+
+def test_grains_at_rest_stay_on_the_bed(tmp_path):
+    # u* = 4 cm/s (tau* = 0.02, below the threshold of motion): grains settle and rest
+    found = run_case(tmp_path, 100, bl_run=1, ustar=4.0, length=200)
+    assert_stable(found)
+    s = found["summary"]
+    assert s["resting"] >= 0.8 * 100
+    last = list(DumpFile(tmp_path / "grains.dump.gz"))[-1]
+    assert np.all(last["y"] < 1.2 * D)     # on the bed: centres below 1.2 d
+    # resting grains are on the bed surface (they slide along it without friction: no
+    # rotation in the model): within 1e-3 d of touching a bed grain (measured: at most
+    # 1e-4 d, for grains nudged by a neighbour's collision in their last step)
+    resting = last["f_bed[1]"] == 2
+    gap = hard_cases.nearest_bed_distance(last["x"][resting], last["y"][resting]) / D - 1
+    assert np.all(gap >= -ROUND_OFF) and np.all(gap < 1e-3), gap
+    assert np.all(np.abs(last["vy"][resting]) < np.abs(last["vx"][resting]) + 1e-9)
+
+
+def test_grains_created_overlapping_each_other_and_the_bed(tmp_path):
+    rng = np.random.default_rng(7)
+    positions = []
+    for k in range(30):
+        x = 2.0 + 1.5 * k
+        positions.append((x, 1.5))
+        positions.append((x + 0.2 * D, 1.5 + 0.1 * D))           # 78% overlap
+    for k in range(20):
+        positions.append((60.0 + 1.1 * k + 0.1 * rng.random(), 0.3 * D))   # inside the bed
+    data = tmp_path / "overlapping.data"
+    write_data(data, positions, 100.0, 8.29)
+    found = run_case(tmp_path, len(positions), bl_run=3, init=data, length=200)
+    assert_stable(found)
+
+
+def test_stiff_drag_response_time_a_hundredth_of_the_step(tmp_path):
+    nu = 6000.0     # cm^2/s: the Stokes response time M / (3 pi rho nu d) is 0.01 dt
+    found = run_case(tmp_path, 100, bl_run=3, nu=nu)
+    s = found["summary"]
+    mass = 2.6 * math.pi / 6 * D ** 3
+    inertia = mass + 0.5 * 1.0 * math.pi / 6 * D ** 3
+    response = inertia / (0.5 * 1.0 * math.pi / 4 * D ** 2 * 24 * nu / D)
+    assert response <= 0.01 * s["dt"] * 1.0001, (response, s["dt"])
+    assert_stable(found)
+
+
+def test_grains_faster_than_one_diameter_per_step(tmp_path):
+    found = run_case(tmp_path, 300, bl_run=5, dt_factor=8)
+    s = found["summary"]
+    frames = list(DumpFile(tmp_path / "grains.dump.gz"))
+    fastest = max(float(np.hypot(f["vx"], f["vy"]).max()) for f in frames)
+    assert fastest * s["dt"] > 1.2 * D, fastest * s["dt"] / D
+    assert_stable(found)
+
+
+def test_long_run_over_a_million_particle_steps(tmp_path):
+    found = run_case(tmp_path, 200, bl_run=3, blocks=4, block=1.0, spinup=1.0,
+                     dump_time=0.1)
+    s = found["summary"]
+    particle_steps = s["grains"] * (s["steps"] + s["steps"] / 4)   # with the spin-up block
+    assert particle_steps > 1e6
+    assert_stable(found)
