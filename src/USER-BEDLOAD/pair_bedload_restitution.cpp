@@ -51,7 +51,7 @@ constexpr double kSeparateKey = 2.0;    // push-aparts (keys in [2, 3)) after ev
 PairBedloadRestitution::PairBedloadRestitution(LAMMPS *lmp) :
     Pair(lmp), e_p(nullptr), f_p(nullptr), cut(nullptr), maxrad(nullptr), max_rounds(100),
     overlap_tolerance(0.01), path_start(nullptr), best_tau(nullptr), best_partner(nullptr),
-    best_index(nullptr), nmax_work(0), total_collisions(0.0), frozen_groupbit(0),
+    best_index(nullptr), changed(nullptr), nmax_work(0), total_collisions(0.0), frozen_groupbit(0),
     comm_mode(COMM_STATE), inertia_rho(0.0), inertia_cm(0.0), wall(nullptr), stats(nullptr)
 {
   BEDLOAD::cite_model(lmp);
@@ -59,7 +59,7 @@ PairBedloadRestitution::PairBedloadRestitution(LAMMPS *lmp) :
   restartinfo = 1;
   writedata = 1;
   no_virial_fdotr_compute = 1;
-  comm_forward = 7;
+  comm_forward = 8;
   nextra = 5;
   pvector = new double[nextra];
   for (int k = 0; k < nextra; k++) pvector[k] = 0.0;
@@ -72,6 +72,7 @@ PairBedloadRestitution::~PairBedloadRestitution()
   memory->destroy(best_tau);
   memory->destroy(best_partner);
   memory->destroy(best_index);
+  memory->destroy(changed);
   if (allocated) {
     memory->destroy(setflag);
     memory->destroy(cutsq);
@@ -251,10 +252,12 @@ void PairBedloadRestitution::grow_work()
   memory->destroy(best_tau);
   memory->destroy(best_partner);
   memory->destroy(best_index);
+  memory->destroy(changed);
   memory->create(path_start, nmax_work, "pair:path_start");
   memory->create(best_tau, nmax_work, "pair:best_tau");
   memory->create(best_partner, nmax_work, "pair:best_partner");
   memory->create(best_index, nmax_work, "pair:best_index");
+  memory->create(changed, nmax_work, "pair:changed");
 }
 
 double PairBedloadRestitution::inertial_mass(int i) const
@@ -336,9 +339,17 @@ void PairBedloadRestitution::compute(int eflag, int vflag)
       BEDLOAD::forward_comm(comm, this);
     }
 
-    // every local grain's earliest event
+    // every local grain's earliest event; after the first round only where the grain or a
+    // neighbour changed (the events of unchanged pairs are the same, so are the bests)
     for (int ii = 0; ii < inum; ii++) {
       const int i = ilist[ii];
+      if (round > 0 && changed[i] == 0.0) {
+        const int *jlist = firstneigh[i];
+        bool near_change = false;
+        for (int jj = 0; jj < numneigh[i] && !near_change; jj++)
+          near_change = changed[jlist[jj] & NEIGHMASK] != 0.0;
+        if (!near_change) continue;
+      }
       best_tau[i] = kNoEvent;
       best_partner[i] = -1.0;
       best_index[i] = -1;
@@ -361,6 +372,7 @@ void PairBedloadRestitution::compute(int eflag, int vflag)
     BEDLOAD::forward_comm(comm, this);
 
     // resolve every pair whose two grains name each other (disjoint pairs)
+    for (int ii = 0; ii < inum; ii++) changed[ilist[ii]] = 0.0;
     int applied = 0;
     for (int ii = 0; ii < inum; ii++) {
       const int i = ilist[ii];
@@ -414,6 +426,8 @@ void PairBedloadRestitution::compute(int eflag, int vflag)
         if (tag[i] < tag[j]) step_separations += 1.0;
       }
       applied++;
+      if (a < nlocal) changed[a] = 1.0;
+      if (b < nlocal) changed[b] = 1.0;
       // a grain pushed into the bed stays on it
       if (wall) {
         if (a < nlocal) wall->keep_off_bed(a);
@@ -468,6 +482,7 @@ int PairBedloadRestitution::pack_forward_comm(int n, int *list_send, double *buf
     buf[m++] = v[j][1];
     buf[m++] = v[j][2];
     buf[m++] = path_start[j];
+    buf[m++] = changed[j];
   }
   return m;
 }
@@ -493,6 +508,7 @@ void PairBedloadRestitution::unpack_forward_comm(int n, int first, double *buf)
     v[i][1] = buf[m++];
     v[i][2] = buf[m++];
     path_start[i] = buf[m++];
+    changed[i] = buf[m++];
   }
 }
 
@@ -563,7 +579,7 @@ void PairBedloadRestitution::write_data_all(FILE *fp)
 
 double PairBedloadRestitution::memory_usage()
 {
-  return 4.0 * nmax_work * sizeof(double);
+  return 5.0 * nmax_work * sizeof(double);    // path_start, best_tau, best_partner, best_index, changed
 }
 
 void *PairBedloadRestitution::extract(const char *name, int &dim)

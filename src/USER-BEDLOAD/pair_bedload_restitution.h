@@ -56,11 +56,14 @@ class PairBedloadRestitution : public Pair {
   // current straight path starts, and its best event of the round
   double *path_start, *best_tau, *best_partner;
   int *best_index;    // local grains: neighbor index of the best partner
+  // 1 when the grain changed in the last round's resolution: only grains that changed, or
+  // have a neighbour that did, can have a new best event (the others keep theirs)
+  double *changed;
   int nmax_work;
   double total_collisions;    // since the pair style was defined (this rank's share)
   int frozen_groupbit;        // grains of infinite mass (a bed of frozen grains), 0: none
   bool frozen(int i) const { return (atom->mask[i] & frozen_groupbit) != 0; }
-  int comm_mode;    // COMM_STATE: x, v, path_start; COMM_BEST: best event
+  int comm_mode;    // COMM_STATE: x, v, path_start, changed; COMM_BEST: best event
 
   double inertia_rho, inertia_cm;       // added mass from fix bedload/drag (0 without)
   class FixBedloadWall *wall;           // bed constraint for grains squeezed against it
