@@ -51,7 +51,7 @@ constexpr double kSeparateKey = 2.0;    // push-aparts (keys in [2, 3)) after ev
 PairBedloadRestitution::PairBedloadRestitution(LAMMPS *lmp) :
     Pair(lmp), e_p(nullptr), f_p(nullptr), cut(nullptr), maxrad(nullptr), max_rounds(100),
     overlap_tolerance(0.01), path_start(nullptr), best_tau(nullptr), best_partner(nullptr),
-    best_index(nullptr), changed(nullptr), nmax_work(0), total_collisions(0.0), frozen_groupbit(0),
+    best_index(nullptr), changed(nullptr), recompute(nullptr), nmax_work(0), total_collisions(0.0), frozen_groupbit(0),
     comm_mode(COMM_STATE), inertia_rho(0.0), inertia_cm(0.0), wall(nullptr), stats(nullptr)
 {
   BEDLOAD::cite_model(lmp);
@@ -73,6 +73,7 @@ PairBedloadRestitution::~PairBedloadRestitution()
   memory->destroy(best_partner);
   memory->destroy(best_index);
   memory->destroy(changed);
+  memory->destroy(recompute);
   if (allocated) {
     memory->destroy(setflag);
     memory->destroy(cutsq);
@@ -253,11 +254,13 @@ void PairBedloadRestitution::grow_work()
   memory->destroy(best_partner);
   memory->destroy(best_index);
   memory->destroy(changed);
+  memory->destroy(recompute);
   memory->create(path_start, nmax_work, "pair:path_start");
   memory->create(best_tau, nmax_work, "pair:best_tau");
   memory->create(best_partner, nmax_work, "pair:best_partner");
   memory->create(best_index, nmax_work, "pair:best_index");
   memory->create(changed, nmax_work, "pair:changed");
+  memory->create(recompute, nmax_work, "pair:recompute");
 }
 
 double PairBedloadRestitution::inertial_mass(int i) const
@@ -343,20 +346,28 @@ void PairBedloadRestitution::compute(int eflag, int vflag)
     // neighbour changed (the events of unchanged pairs are the same, so are the bests)
     for (int ii = 0; ii < inum; ii++) {
       const int i = ilist[ii];
-      if (round > 0 && changed[i] == 0.0) {
-        const int *jlist = firstneigh[i];
-        bool near_change = false;
-        for (int jj = 0; jj < numneigh[i] && !near_change; jj++)
-          near_change = changed[jlist[jj] & NEIGHMASK] != 0.0;
-        if (!near_change) continue;
-      }
+      bool again = round == 0 || changed[i] != 0.0;
+      const int *jlist = firstneigh[i];
+      for (int jj = 0; jj < numneigh[i] && !again; jj++)
+        again = changed[jlist[jj] & NEIGHMASK] != 0.0;
+      recompute[i] = again ? 1 : 0;
+      if (!again) continue;
       best_tau[i] = kNoEvent;
       best_partner[i] = -1.0;
       best_index[i] = -1;
+    }
+    // a pair of two local grains that both look again is evaluated once, from the grain
+    // with the lower ID, for both (the event is the same from either side); every other
+    // neighbour from the grain's own side
+    for (int ii = 0; ii < inum; ii++) {
+      const int i = ilist[ii];
+      if (!recompute[i]) continue;
       const int *jlist = firstneigh[i];
       for (int jj = 0; jj < numneigh[i]; jj++) {
         const int j = jlist[jj] & NEIGHMASK;
         if (tag[j] == tag[i] || (frozen(i) && frozen(j))) continue;
+        const bool both = j < nlocal && recompute[j];
+        if (both && tag[j] < tag[i]) continue;
         const bool i_first = tag[i] < tag[j];
         double tau;
         Vec3 normal;
@@ -365,6 +376,11 @@ void PairBedloadRestitution::compute(int eflag, int vflag)
           best_tau[i] = tau;
           best_partner[i] = static_cast<double>(tag[j]);
           best_index[i] = j;
+        }
+        if (both && better(tau, static_cast<double>(tag[i]), j)) {
+          best_tau[j] = tau;
+          best_partner[j] = static_cast<double>(tag[i]);
+          best_index[j] = i;
         }
       }
     }
@@ -579,7 +595,8 @@ void PairBedloadRestitution::write_data_all(FILE *fp)
 
 double PairBedloadRestitution::memory_usage()
 {
-  return 5.0 * nmax_work * sizeof(double);    // path_start, best_tau, best_partner, best_index, changed
+  // path_start, best_tau, best_partner, best_index, changed, recompute
+  return 6.0 * nmax_work * sizeof(double);
 }
 
 void *PairBedloadRestitution::extract(const char *name, int &dim)

@@ -59,6 +59,7 @@ class PairBedloadRestitution : public Pair {
   // 1 when the grain changed in the last round's resolution: only grains that changed, or
   // have a neighbour that did, can have a new best event (the others keep theirs)
   double *changed;
+  int *recompute;    // local grains: looks for its best event again this round
   int nmax_work;
   double total_collisions;    // since the pair style was defined (this rank's share)
   int frozen_groupbit;        // grains of infinite mass (a bed of frozen grains), 0: none
