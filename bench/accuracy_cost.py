@@ -8,7 +8,9 @@ data file) is run in multi mode at every step factor, with statistics over the s
 simulated time. Errors are against the smallest step (the small-step limit): L1 distance
 of p(y) (bins of d/2), the p(y)-weighted relative change of u_p(y), and the relative
 differences of the bed-contact rate, the collision rate and the mean hop length and
-height. The sampling error of the reference is the same distance between two smallest-step
+height. At 4x the Eq. 7 step the collision-handling options of pair bedload/restitution
+are swept too: rounds 10 and 100 (the sweep uses 1000), overlap tolerance 0.001 and 0.05
+(default 0.01). The sampling error of the reference is the same distance between two smallest-step
 runs started from different placements (different seeds). CPU time is LAMMPS's loop time
 of the statistics run (one rank; the machine is shared, so read ratios, measured one
 after another in one invocation).
@@ -43,17 +45,22 @@ def loop_seconds(log):
     return float(times[-1][0])
 
 
-def run_multi(case, init, folder, factor, args, seed=0):
+OPTIONS = ({"rounds": 10}, {"rounds": 100}, {"pair_tolerance": 0.001}, {"pair_tolerance": 0.05})
+OPTION_FACTOR = 4.0    # the collision-handling options are swept at this step
+
+
+def run_multi(case, init, folder, factor, args, seed=0, options=None):
     folder.mkdir(parents=True, exist_ok=True)
     variables = {"bl_run": case.run, "mode": "multi", "init": init, "dt_factor": factor,
                  "block": args.time / 10, "blocks": 10, "spinup": 1.0, "tolerance": 1e-12,
                  "out": folder, "dump_time": args.time, "trace_time": 0.0, "traced": 2,
                  "rounds": 1000, "seed": 20241 + seed}
+    variables.update(options or {})
     runner.run("lmp_bedload", pipeline.SCRIPT, variables=variables, timeout=3600,
                extra_args=("-log", str(folder / "log.lammps"), "-screen", "none"))
     summary = stats.read_summary(folder / "summary.txt")
     profile = stats.coarsen(stats.online_profile(folder / "profile.txt"), 5)
-    return {"factor": factor, "dt": summary["dt"], "cpu_s": loop_seconds(folder / "log.lammps"),
+    return {"factor": factor, "options": options or {}, "dt": summary["dt"], "cpu_s": loop_seconds(folder / "log.lammps"),
             "simulated_s": summary["stats_time"], "summary": summary,
             "centres": profile.centres.tolist(), "pdf": profile.pdf.tolist(),
             "u": profile.u.tolist()}
@@ -97,6 +104,8 @@ def sweep_run(run, args, out):
         inits.append(init)
     results = [run_multi(case, inits[0], base / f"dt{f:g}", f, args) for f in FACTORS]
     twin = run_multi(case, inits[1], base / f"dt{FACTORS[0]:g}_seed1", FACTORS[0], args, seed=1)
+    options = [run_multi(case, inits[0], base / ("opt_" + "_".join(f"{k}{v:g}" for k, v in o.items())),
+                         OPTION_FACTOR, args, options=o) for o in OPTIONS]
     reference = results[0]
     for r in results:
         r["errors"] = errors(r, reference)
@@ -109,10 +118,18 @@ def sweep_run(run, args, out):
               f"u_p {r['errors']['u_profile']:.4f}, contacts {r['errors']['contact_rate']:.4f}, "
               f"collisions {r['errors']['collision_rate']:.4f}, CPU/sim s "
               f"{r['cpu_per_simulated_s']:.3f} ({r['cost_ratio_to_eq7']:.3f} x Eq.7)", flush=True)
+    for r in options:
+        r["errors"] = errors(r, reference)
+        r["cpu_per_simulated_s"] = r["cpu_s"] / r["simulated_s"]
+        r["cost_ratio_to_eq7"] = r["cpu_per_simulated_s"] / (eq7["cpu_s"] / eq7["simulated_s"])
+        print(f"run {run} dt {OPTION_FACTOR:g} x Eq.7 with {r['options']}: p(y) L1 "
+              f"{r['errors']['pdf_l1']:.4f}, collisions {r['errors']['collision_rate']:.4f}, "
+              f"cost {r['cost_ratio_to_eq7']:.3f} x Eq.7 (rounds saturated in "
+              f"{r['summary']['rounds_saturated']:.4f} of steps)", flush=True)
     print(f"run {run} sampling (two seeds at the smallest step): " +
           ", ".join(f"{k} {v:.4f}" for k, v in noise.items()), flush=True)
     return {"run": run, "grains": grains, "length_d": length / case.d, "results": results,
-            "noise": noise}
+            "options": options, "noise": noise}
 
 
 def table(sweeps):
@@ -124,6 +141,14 @@ def table(sweeps):
             e = r["errors"]
             lines.append(f"| {sw['run']} | {sw['grains']} | {r['factor']:g} | {e['pdf_l1']:.4f} | "
                          f"{e['u_profile']:.4f} | {e['contact_rate']:.4f} | "
+                         f"{e['collision_rate']:.4f} | {e['hop_length']:.4f} | "
+                         f"{e['hop_height']:.4f} | {r['cpu_per_simulated_s']:.3f} | "
+                         f"{r['cost_ratio_to_eq7']:.3f} |")
+        for r in sw["options"]:
+            e = r["errors"]
+            label = ", ".join(f"{k} {v:g}" for k, v in r["options"].items())
+            lines.append(f"| {sw['run']} | {sw['grains']} | {r['factor']:g}, {label} | "
+                         f"{e['pdf_l1']:.4f} | {e['u_profile']:.4f} | {e['contact_rate']:.4f} | "
                          f"{e['collision_rate']:.4f} | {e['hop_length']:.4f} | "
                          f"{e['hop_height']:.4f} | {r['cpu_per_simulated_s']:.3f} | "
                          f"{r['cost_ratio_to_eq7']:.3f} |")
