@@ -317,7 +317,7 @@ def multi_stage(case, settings, out, progress, single_summary):
 
 def run_all(settings, out, stream=sys.stderr, progress_every=10.0):
     """Both stages of every run in settings.runs; returns {run: {mode: summary}}."""
-    out = Path(out)
+    out = Path(out).resolve()    # LAMMPS runs in the script's folder: absolute paths
     out.mkdir(parents=True, exist_ok=True)
     (out / "settings.txt").write_text(
         "\n".join(f"{k} {v}" for k, v in asdict(settings).items()) + "\n")
