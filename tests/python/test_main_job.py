@@ -397,3 +397,12 @@ def test_model_rates_match_their_formulas():
     assert case.dt_eq7 == pytest.approx(3.17e-2 * (1 - 2.09 * 0.11 + 2.03 * 0.11 ** 2) * 0.5 / 9.4)
     assert float(case.flow_velocity(0.5)) == pytest.approx(9.4 / 0.4 * math.log(30), rel=1e-12)
     assert float(case.flow_velocity(0.001)) == 0.0
+
+
+def test_pipeline_takes_a_relative_output_folder(tmp_path, monkeypatch):
+    # LAMMPS runs in the script's folder: a relative --out must still name the caller's
+    monkeypatch.chdir(tmp_path)
+    settings = replace(QUICK, runs=(1,), blocks=2, single_grains=20, grains=40)
+    results = pipeline.run_all(settings, "relative", stream=io.StringIO())
+    assert results[1]["multi"]["grains"] > 0
+    assert (tmp_path / "relative" / "run1" / "multi" / "log.lammps").stat().st_size > 0
