@@ -111,17 +111,20 @@ def sweep_run(run, args, out):
         r["errors"] = errors(r, reference)
     noise = errors(twin, reference)
     eq7 = next(r for r in results if r["factor"] == 1.0)
-    for r in results:
+
+    def add_cost(r):
         r["cpu_per_simulated_s"] = r["cpu_s"] / r["simulated_s"]
         r["cost_ratio_to_eq7"] = r["cpu_per_simulated_s"] / (eq7["cpu_s"] / eq7["simulated_s"])
+
+    for r in results:
+        add_cost(r)
         print(f"run {run} dt {r['factor']:5g} x Eq.7: p(y) L1 {r['errors']['pdf_l1']:.4f}, "
               f"u_p {r['errors']['u_profile']:.4f}, contacts {r['errors']['contact_rate']:.4f}, "
               f"collisions {r['errors']['collision_rate']:.4f}, CPU/sim s "
               f"{r['cpu_per_simulated_s']:.3f} ({r['cost_ratio_to_eq7']:.3f} x Eq.7)", flush=True)
     for r in options:
         r["errors"] = errors(r, reference)
-        r["cpu_per_simulated_s"] = r["cpu_s"] / r["simulated_s"]
-        r["cost_ratio_to_eq7"] = r["cpu_per_simulated_s"] / (eq7["cpu_s"] / eq7["simulated_s"])
+        add_cost(r)
         print(f"run {run} dt {OPTION_FACTOR:g} x Eq.7 with {r['options']}: p(y) L1 "
               f"{r['errors']['pdf_l1']:.4f}, collisions {r['errors']['collision_rate']:.4f}, "
               f"cost {r['cost_ratio_to_eq7']:.3f} x Eq.7 (rounds saturated in "

@@ -315,6 +315,19 @@ print "SECOND $(step)"
     assert "SECOND 130" in proc.stdout
 
 
+# one grain and a fix ave/chunk for fix bedload/converge to read
+CONVERGE_SCENE = """units cgs
+dimension 2
+boundary p f p
+atom_style sphere
+region box block 0 10 0 10 -0.25 0.25
+create_box 1 box
+create_atoms 1 single 5 5 0
+compute layers all chunk/atom bin/1d y 0.0 1.0 units box
+fix prof all ave/chunk 1 10 10 layers vx ave running
+"""
+
+
 @pytest.mark.parametrize("line, fragment", [
     ("fix conv all bedload/converge 10 prof profile 3", "keyword 'pdf' is required"),
     ("fix conv all bedload/converge 0 prof pdf 2", "block length N must be >= 1"),
@@ -329,39 +342,14 @@ print "SECOND $(step)"
 ])
 def test_converge_bad_input_names_the_keyword(tmp_path, line, fragment):
     script = tmp_path / "in.bad"
-    script.write_text(f"""
-units cgs
-dimension 2
-boundary p f p
-atom_style sphere
-region box block 0 10 0 10 -0.25 0.25
-create_box 1 box
-create_atoms 1 single 5 5 0
-compute layers all chunk/atom bin/1d y 0.0 1.0 units box
-fix prof all ave/chunk 1 10 10 layers vx ave running
-{line}
-run 10
-""")
+    script.write_text(f"{CONVERGE_SCENE}{line}\nrun 10\n")
     expect_lammps_error("lmp_bedload", script, fragment)
 
 
 def test_converge_must_follow_the_fix_it_reads(tmp_path):
     script = tmp_path / "in.order"
-    script.write_text("""
-units cgs
-dimension 2
-boundary p f p
-atom_style sphere
-region box block 0 10 0 10 -0.25 0.25
-create_box 1 box
-create_atoms 1 single 5 5 0
-compute layers all chunk/atom bin/1d y 0.0 1.0 units box
-fix prof all ave/chunk 1 10 10 layers vx ave running
-fix conv all bedload/converge 10 prof pdf 2
-unfix prof
-fix prof all ave/chunk 1 10 10 layers vx ave running
-run 10
-""")
+    script.write_text(CONVERGE_SCENE + "fix conv all bedload/converge 10 prof pdf 2\nunfix prof\n"
+                      "fix prof all ave/chunk 1 10 10 layers vx ave running\nrun 10\n")
     expect_lammps_error("lmp_bedload", script, "define it after fix prof")
 
 
