@@ -51,8 +51,9 @@ constexpr double kSeparateKey = 2.0;    // push-aparts (keys in [2, 3)) after ev
 PairBedloadRestitution::PairBedloadRestitution(LAMMPS *lmp) :
     Pair(lmp), e_p(nullptr), f_p(nullptr), cut(nullptr), maxrad(nullptr), max_rounds(100),
     overlap_tolerance(0.01), path_start(nullptr), best_tau(nullptr), best_partner(nullptr),
-    best_index(nullptr), changed(nullptr), recompute(nullptr), nmax_work(0), total_collisions(0.0), frozen_groupbit(0),
-    comm_mode(COMM_STATE), inertia_rho(0.0), inertia_cm(0.0), wall(nullptr), stats(nullptr)
+    best_index(nullptr), changed(nullptr), recompute(nullptr), nmax_work(0), total_collisions(0.0),
+    frozen_groupbit(0), comm_mode(COMM_STATE), inertia_rho(0.0), inertia_cm(0.0), wall(nullptr),
+    stats(nullptr)
 {
   BEDLOAD::cite_model(lmp);
   single_enable = 0;
@@ -68,12 +69,7 @@ PairBedloadRestitution::PairBedloadRestitution(LAMMPS *lmp) :
 PairBedloadRestitution::~PairBedloadRestitution()
 {
   delete[] pvector;
-  memory->destroy(path_start);
-  memory->destroy(best_tau);
-  memory->destroy(best_partner);
-  memory->destroy(best_index);
-  memory->destroy(changed);
-  memory->destroy(recompute);
+  free_work();
   if (allocated) {
     memory->destroy(setflag);
     memory->destroy(cutsq);
@@ -244,17 +240,22 @@ double PairBedloadRestitution::init_one(int i, int j)
 
 /* ---------------------------------------------------------------------- */
 
-void PairBedloadRestitution::grow_work()
+void PairBedloadRestitution::free_work()
 {
-  const int nall = atom->nlocal + atom->nghost;
-  if (nall <= nmax_work) return;
-  nmax_work = atom->nmax > nall ? atom->nmax : nall;
   memory->destroy(path_start);
   memory->destroy(best_tau);
   memory->destroy(best_partner);
   memory->destroy(best_index);
   memory->destroy(changed);
   memory->destroy(recompute);
+}
+
+void PairBedloadRestitution::grow_work()
+{
+  const int nall = atom->nlocal + atom->nghost;
+  if (nall <= nmax_work) return;
+  nmax_work = atom->nmax > nall ? atom->nmax : nall;
+  free_work();
   memory->create(path_start, nmax_work, "pair:path_start");
   memory->create(best_tau, nmax_work, "pair:best_tau");
   memory->create(best_partner, nmax_work, "pair:best_partner");

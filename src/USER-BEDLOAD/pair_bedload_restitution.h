@@ -72,6 +72,7 @@ class PairBedloadRestitution : public Pair {
 
   void allocate();
   void grow_work();
+  void free_work();
   double inertial_mass(int i) const;
   EventKind next_event(int a, int b, double &tau, BEDLOAD::Vec3 &normal) const;
   bool better(double tau, double partner, int i) const;

@@ -22,7 +22,7 @@ import pytest
 
 from conftest import REPO
 import hard_cases
-from bedload import runner, stats
+from bedload import model, pipeline, runner, stats
 from bedload.dump import DumpFile
 
 SCRIPT = REPO / "examples" / "bedload" / "in.bedload"
@@ -76,15 +76,10 @@ def test_sheet_flow_tau_1_5_at_8x_the_eq7_step(tmp_path):
     assert_stable(found, rounds_cap=3000)
 
 
-def write_data(path, positions, length, height, velocities=None):
-    lines = ["BEDLOAD hard case", "", f"{len(positions)} atoms", "1 atom types", "",
-             f"0 {length} xlo xhi", f"{-D} {height} ylo yhi", f"{-D / 2} {D / 2} zlo zhi", "",
-             "Atoms # sphere", ""]
-    lines += [f"{k + 1} 1 {D} 2.6 {x!r} {y!r} 0.0" for k, (x, y) in enumerate(positions)]
-    if velocities is not None:
-        lines += ["", "Velocities", ""]
-        lines += [f"{k + 1} {u!r} {v!r} 0 0 0 0" for k, (u, v) in enumerate(velocities)]
-    path.write_text("\n".join(lines) + "\n")
+def write_data(path, run, positions, length):
+    """A data file of grains at rest at `positions`, box up to the run's water depth."""
+    placed = [(x, y, 0.0, 0.0) for x, y in positions]
+    pipeline.write_data(path, model.case(run), placed, length, "BEDLOAD hard case")
 
 
 def test_cluster_of_touching_grains_on_the_bed(tmp_path):
@@ -96,7 +91,7 @@ def test_cluster_of_touching_grains_on_the_bed(tmp_path):
         for k in range(40):
             positions.append((k * D + layer * D / 2 + 10.0, pocket * (layer + 1)))
     data = tmp_path / "pile.data"
-    write_data(data, positions, 50.0, 3.19)
+    write_data(data, 1, positions, 50.0)
     found = run_case(tmp_path, len(positions), bl_run=1, init=data, length=100)
     assert_stable(found)
 
@@ -128,7 +123,7 @@ def test_grains_created_overlapping_each_other_and_the_bed(tmp_path):
     for k in range(20):
         positions.append((60.0 + 1.1 * k + 0.1 * rng.random(), 0.3 * D))   # inside the bed
     data = tmp_path / "overlapping.data"
-    write_data(data, positions, 100.0, 8.29)
+    write_data(data, 3, positions, 100.0)
     found = run_case(tmp_path, len(positions), bl_run=3, init=data, length=200)
     assert_stable(found)
 

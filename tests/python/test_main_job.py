@@ -287,19 +287,22 @@ def test_converge_stops_the_run_and_reports_the_changes(tmp_path):
         assert row[3] == pytest.approx(change, rel=1e-3, abs=1e-6)
 
 
-def test_converge_stop_ends_only_its_own_run(tmp_path):
-    script = tmp_path / "in.two_runs"
-    script.write_text(f"""
-units cgs
+# one grain and a fix ave/chunk for fix bedload/converge to read
+CONVERGE_SCENE = """units cgs
 dimension 2
 boundary p f p
 atom_style sphere
 region box block 0 10 0 10 -0.25 0.25
 create_box 1 box
 create_atoms 1 single 5 5 0
-set type 1 diameter 0.5
 compute layers all chunk/atom bin/1d y 0.0 1.0 units box
 fix prof all ave/chunk 1 10 10 layers vx ave running
+"""
+
+
+def test_converge_stop_ends_only_its_own_run(tmp_path):
+    script = tmp_path / "in.two_runs"
+    script.write_text(CONVERGE_SCENE + """set type 1 diameter 0.5
 fix conv all bedload/converge 10 prof pdf 2 profile 3 tolerance 0.1 stop yes
 fix nve all nve/sphere
 fix 2d all enforce2d
@@ -315,17 +318,6 @@ print "SECOND $(step)"
     assert "SECOND 130" in proc.stdout
 
 
-# one grain and a fix ave/chunk for fix bedload/converge to read
-CONVERGE_SCENE = """units cgs
-dimension 2
-boundary p f p
-atom_style sphere
-region box block 0 10 0 10 -0.25 0.25
-create_box 1 box
-create_atoms 1 single 5 5 0
-compute layers all chunk/atom bin/1d y 0.0 1.0 units box
-fix prof all ave/chunk 1 10 10 layers vx ave running
-"""
 
 
 @pytest.mark.parametrize("line, fragment", [
