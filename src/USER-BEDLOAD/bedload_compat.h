@@ -54,18 +54,21 @@ inline LAMMPS_NS::Fix *find_fix_by_id(LAMMPS_NS::Modify *modify, const std::stri
 #endif
 }
 
-// A full neighbor list (every local atom sees all its neighbours, ghosts included);
-// instance is the pair's instance_me (used by the old API only).
-inline void request_full_neighbor_list(LAMMPS_NS::Neighbor *neighbor, LAMMPS_NS::Pair *pair,
-                                       int instance)
+// A half neighbor list with newton off: a pair of two owned atoms appears once (in the
+// list of the one with the lower index), a pair of an owned and a ghost atom in the owned
+// atom's list, on both ranks that hold it; instance is the pair's instance_me (used by
+// the old API only).
+inline void request_half_newtoff_neighbor_list(LAMMPS_NS::Neighbor *neighbor, LAMMPS_NS::Pair *pair,
+                                               int instance)
 {
 #if BEDLOAD_LAMMPS_NEW_API
   (void) instance;
-  neighbor->add_request(pair, LAMMPS_NS::NeighConst::REQ_FULL);
+  neighbor->add_request(pair, LAMMPS_NS::NeighConst::REQ_NEWTON_OFF);
 #else
   const int request = neighbor->request(pair, instance);
-  neighbor->requests[request]->half = 0;
-  neighbor->requests[request]->full = 1;
+  neighbor->requests[request]->half = 1;
+  neighbor->requests[request]->full = 0;
+  neighbor->requests[request]->newton = 2;
 #endif
 }
 

@@ -13,6 +13,14 @@
 #include <Eigen/Core>
 #include <cmath>
 
+// Inlines a per-grain helper into its loop (GCC and Clang would otherwise keep some of
+// them as calls in the shared library, at a few dozen instructions per grain).
+#if defined(__GNUC__)
+#define BEDLOAD_ALWAYS_INLINE inline __attribute__((always_inline))
+#else
+#define BEDLOAD_ALWAYS_INLINE inline
+#endif
+
 namespace BEDLOAD {
 
 using Vec3 = Eigen::Vector3d;
@@ -61,6 +69,26 @@ inline double drag_beta(double slip_speed, double diameter, double rho_fluid, do
       (law.cd_inf * slip_speed + law.c_re * nu / diameter);
 }
 
+// The same law with the fluid's and the law's constants folded once per run, for loops
+// over grains: beta = d^2 per_speed_d2 |w| + d constant_d (no division per grain).
+struct DragBetaCoeffs {
+  double per_speed_d2 = 0.0;    // 0.5 rho (pi/4) cd_inf (mass/length^4)
+  double constant_d = 0.0;      // 0.5 rho (pi/4) c_re nu (mass/(length time))
+};
+
+inline DragBetaCoeffs drag_beta_coeffs(double rho_fluid, double nu, const DragLaw &law)
+{
+  DragBetaCoeffs c;
+  c.per_speed_d2 = 0.5 * rho_fluid * 0.25 * kPi * law.cd_inf;
+  c.constant_d = 0.5 * rho_fluid * 0.25 * kPi * law.c_re * nu;
+  return c;
+}
+
+BEDLOAD_ALWAYS_INLINE double drag_beta(double slip_speed, double diameter, const DragBetaCoeffs &c)
+{
+  return diameter * (diameter * c.per_speed_d2 * slip_speed + c.constant_d);
+}
+
 inline Vec3 drag_force(const Vec3 &slip, double diameter, double rho_fluid, double nu,
                        const DragLaw &law)
 {
@@ -79,7 +107,7 @@ struct LogLaw {
 };
 
 // U(y) = (u*/kappa) ln(30 (y - datum) / k_s) above y - datum = k_s/30, zero below.
-inline double log_law_velocity(double height, const LogLaw &law)
+BEDLOAD_ALWAYS_INLINE double log_law_velocity(double height, const LogLaw &law)
 {
   const double above_bed = height - law.datum;
   if (above_bed * 30.0 <= law.ks) return 0.0;
@@ -94,14 +122,14 @@ inline double log_law_velocity(double height, const LogLaw &law)
 
 // phi1(z) = (1 - exp(-z)) / z,  phi2(z) = (z - 1 + exp(-z)) / z^2; series below 1e-2
 // because both forms cancel there (error of the truncated series < 1e-16).
-inline double phi1(double z)
+BEDLOAD_ALWAYS_INLINE double phi1(double z)
 {
   if (z < 1.0e-2)
     return 1.0 + z * (-0.5 + z * (1.0 / 6 + z * (-1.0 / 24 + z * (1.0 / 120 - z / 720))));
   return -std::expm1(-z) / z;
 }
 
-inline double phi2(double z)
+BEDLOAD_ALWAYS_INLINE double phi2(double z)
 {
   if (z < 1.0e-2)
     return 0.5 + z * (-1.0 / 6 + z * (1.0 / 24 + z * (-1.0 / 120 + z * (1.0 / 720 - z / 5040))));
@@ -109,8 +137,8 @@ inline double phi2(double z)
 }
 
 // Velocity after time h: u(h) = u0 + h phi1(lambda h) (a + lambda (U - u0)).
-inline Vec3 relaxed_velocity(const Vec3 &u0, const Vec3 &accel, const Vec3 &flow, double lambda,
-                             double h)
+BEDLOAD_ALWAYS_INLINE Vec3 relaxed_velocity(const Vec3 &u0, const Vec3 &accel, const Vec3 &flow,
+                                            double lambda, double h)
 {
   return u0 + (h * phi1(lambda * h)) * (accel + lambda * (flow - u0));
 }
@@ -120,6 +148,35 @@ inline Vec3 relaxed_displacement(const Vec3 &u0, const Vec3 &accel, const Vec3 &
                                  double h)
 {
   return u0 * h + (h * h * phi2(lambda * h)) * (accel + lambda * (flow - u0));
+}
+
+// phi1(z/2) and phi2(z) together, for the first half of a step (velocity after h/2,
+// displacement after h): one exponential, since exp(-z) = exp(-z/2)^2, so
+// expm1(-z) = e (2 + e) with e = expm1(-z/2) (no cancellation: 2 + e lies in (1, 2]).
+BEDLOAD_ALWAYS_INLINE void phi1_half_phi2(double z, double &phi1_half, double &phi2_full)
+{
+  if (z < 1.0e-2) {
+    phi1_half = phi1(0.5 * z);
+    phi2_full = phi2(z);
+    return;
+  }
+  const double e = std::expm1(-0.5 * z);
+  phi1_half = -2.0 * e / z;
+  phi2_full = (z + e * (2.0 + e)) / (z * z);
+}
+
+// The first half of a velocity-Verlet step in one pass: the displacement over h and the
+// velocity after h/2 (relaxed_displacement(.., h) and relaxed_velocity(.., h/2)), sharing
+// the forcing a + lambda (U - u0) and the exponential.
+BEDLOAD_ALWAYS_INLINE void relaxed_first_half(const Vec3 &u0, const Vec3 &accel, const Vec3 &flow,
+                                              double lambda, double h, Vec3 &displacement,
+                                              Vec3 &half_velocity)
+{
+  double phi1_half, phi2_full;
+  phi1_half_phi2(lambda * h, phi1_half, phi2_full);
+  const Vec3 forcing = accel + lambda * (flow - u0);
+  displacement = u0 * h + (h * h * phi2_full) * forcing;
+  half_velocity = u0 + (0.5 * h * phi1_half) * forcing;
 }
 
 // ---------------------------------------------------------------------
@@ -152,7 +209,8 @@ inline Eigen::Matrix2d rebound_matrix(double alpha, double e, double f)
 // negative value for no contact.
 // ---------------------------------------------------------------------
 
-inline double swept_sphere_contact(const Vec3 &x0, const Vec3 &x1, const Vec3 &centre, double reach)
+BEDLOAD_ALWAYS_INLINE double swept_sphere_contact(const Vec3 &x0, const Vec3 &x1,
+                                                  const Vec3 &centre, double reach)
 {
   const Vec3 path = x1 - x0;
   const Vec3 offset = x0 - centre;

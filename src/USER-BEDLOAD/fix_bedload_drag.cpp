@@ -45,7 +45,9 @@ FixBedloadDrag::FixBedloadDrag(LAMMPS *lmp, int narg, char **arg) :
     weight_on(false), gravity(0.0), weight_dir(0.0, -1.0, 0.0), flow_style(FLOW_NONE),
     streamwise_axis(0), vertical_axis(1),
     flow_uniform(Vec3::Zero()), flow_var_index{-1, -1, -1}, flow_var_atom{false, false, false},
-    flow_var_value(Vec3::Zero()), dtv(0.0), dtf(0.0), fluid_state(nullptr), flow_height(nullptr),
+    flow_var_value(Vec3::Zero()), dtv(0.0), dtf(0.0), added_mass_per_d3(0.0),
+    displaced_mass_per_d3(0.0), weight_accel(Vec3::Zero()), fluid_state(nullptr),
+    flow_height(nullptr),
     nmax_state(0), force_local{0, 0, 0, 0, 0, 0}, force_total{0, 0, 0, 0, 0, 0},
     force_reduced(false)
 {
@@ -272,6 +274,7 @@ void FixBedloadDrag::init()
 {
   dtv = update->dt;
   dtf = 0.5 * update->dt;
+  fold_constants();
 
   if (utils::strmatch(update->integrate_style, "^respa"))
     error->all(FLERR, "fix bedload/drag does not support run_style respa");
@@ -325,6 +328,7 @@ void FixBedloadDrag::reset_dt()
 {
   dtv = update->dt;
   dtf = 0.5 * update->dt;
+  fold_constants();
 }
 
 /* ---------------------------------------------------------------------- */
@@ -421,7 +425,7 @@ void FixBedloadDrag::evaluate_flow_variables()
 
 /* ---------------------------------------------------------------------- */
 
-template <int FLOW> Vec3 FixBedloadDrag::flow_velocity(int i) const
+template <int FLOW> BEDLOAD_ALWAYS_INLINE Vec3 FixBedloadDrag::flow_velocity(int i) const
 {
   Vec3 flow = Vec3::Zero();
   if (FLOW == FLOW_UNIFORM) {
@@ -438,7 +442,7 @@ template <int FLOW> Vec3 FixBedloadDrag::flow_velocity(int i) const
 // it at the same position (nothing moves grains between final_integrate and the next
 // initial_integrate in a run), so reuse it when the stored height is exactly this one
 // (one log per grain and step instead of two; any other change of x recomputes it).
-template <int FLOW> Vec3 FixBedloadDrag::start_flow_velocity(int i) const
+template <int FLOW> BEDLOAD_ALWAYS_INLINE Vec3 FixBedloadDrag::start_flow_velocity(int i) const
 {
   if (FLOW == FLOW_LOG && flow_height[i] == atom->x[i][vertical_axis]) {
     Vec3 flow = Vec3::Zero();
@@ -449,24 +453,41 @@ template <int FLOW> Vec3 FixBedloadDrag::start_flow_velocity(int i) const
 }
 
 /* ----------------------------------------------------------------------
+   constants of the loops, folded once per run (init, reset_dt): every grain
+   then needs one division (its inertial mass) and no other
+------------------------------------------------------------------------- */
+
+void FixBedloadDrag::fold_constants()
+{
+  const double sixth_pi = BEDLOAD::kPi / 6.0;
+  added_mass_per_d3 = added_mass_coeff * rho_fluid * sixth_pi;
+  displaced_mass_per_d3 = rho_fluid * sixth_pi;
+  weight_accel = gravity * weight_dir;
+  beta_coeffs = BEDLOAD::drag_beta_coeffs(rho_fluid, nu_fluid, drag_law);
+}
+
+/* ----------------------------------------------------------------------
    per-grain terms of Eq. 1: 1/(m + C_M rho V), the submerged weight (m - rho V) g,
    and the acceleration from every force but drag (other styles' f plus weight)
 ------------------------------------------------------------------------- */
 
-template <bool WEIGHT> FixBedloadDrag::GrainTerms FixBedloadDrag::grain_terms(int i) const
+template <bool WEIGHT>
+BEDLOAD_ALWAYS_INLINE FixBedloadDrag::GrainTerms FixBedloadDrag::grain_terms(int i) const
 {
   GrainTerms grain;
+  const double mass = atom->rmass[i];
   grain.diameter = 2.0 * atom->radius[i];
-  grain.inv_inertia = 1.0 / inertial_mass(atom->rmass[i], atom->radius[i]);
+  const double d3 = grain.diameter * grain.diameter * grain.diameter;
+  grain.inv_inertia = 1.0 / (mass + added_mass_per_d3 * d3);
   const double *force = atom->f[i];
-  grain.accel = Vec3(force[0], force[1], force[2]) * grain.inv_inertia;
+  grain.accel = Vec3(force[0], force[1], force[2]);
   if (WEIGHT) {
-    const double volume = BEDLOAD::sphere_volume(grain.diameter);
-    grain.weight = ((atom->rmass[i] - rho_fluid * volume) * gravity) * weight_dir;
-    grain.accel += grain.weight * grain.inv_inertia;
+    grain.weight = (mass - displaced_mass_per_d3 * d3) * weight_accel;
+    grain.accel += grain.weight;
   } else {
     grain.weight.setZero();
   }
+  grain.accel *= grain.inv_inertia;
   return grain;
 }
 
@@ -486,18 +507,16 @@ template <int FLOW, bool DRAG, bool WEIGHT> void FixBedloadDrag::first_half()
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
     const GrainTerms grain = grain_terms<WEIGHT>(i);
-    const double diameter = grain.diameter, inv_inertia = grain.inv_inertia;
-    const Vec3 &accel = grain.accel;
 
     const Vec3 u0(v[i][0], v[i][1], v[i][2]);
     const Vec3 flow = start_flow_velocity<FLOW>(i);
     double lambda = 0.0;
     if (DRAG)
-      lambda = BEDLOAD::drag_beta((flow - u0).norm(), diameter, rho_fluid, nu_fluid, drag_law) *
-          inv_inertia;
+      lambda =
+          BEDLOAD::drag_beta((flow - u0).norm(), grain.diameter, beta_coeffs) * grain.inv_inertia;
 
-    const Vec3 dx = BEDLOAD::relaxed_displacement(u0, accel, flow, lambda, dtv);
-    const Vec3 uh = BEDLOAD::relaxed_velocity(u0, accel, flow, lambda, dtf);
+    Vec3 dx, uh;
+    BEDLOAD::relaxed_first_half(u0, grain.accel, flow, lambda, dtv, dx, uh);
     for (int k = 0; k < 3; k++) {
       x[i][k] += dx[k];
       v[i][k] = uh[k];
@@ -513,43 +532,43 @@ template <int FLOW, bool DRAG, bool WEIGHT> void FixBedloadDrag::first_half()
 
 template <int FLOW, bool DRAG, bool WEIGHT> void FixBedloadDrag::second_half()
 {
+  double **x = atom->x;
   double **v = atom->v;
   const int *mask = atom->mask;
   const int nlocal = (igroup == atom->firstgroup) ? atom->nfirst : atom->nlocal;
   if (atom->nmax > nmax_state) grow_arrays(atom->nmax);
+  const double inv_nu = 1.0 / nu_fluid;
 
-  double drag_sum[3] = {0.0, 0.0, 0.0};
-  double weight_sum[3] = {0.0, 0.0, 0.0};
+  Vec3 drag_sum = Vec3::Zero();
+  Vec3 weight_sum = Vec3::Zero();
 
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
     const GrainTerms grain = grain_terms<WEIGHT>(i);
-    const double diameter = grain.diameter, inv_inertia = grain.inv_inertia;
-    const Vec3 &accel = grain.accel;
-    if (WEIGHT)
-      for (int k = 0; k < 3; k++) weight_sum[k] += grain.weight[k];
+    const double diameter = grain.diameter;
+    if (WEIGHT) weight_sum += grain.weight;
 
     const Vec3 uh(v[i][0], v[i][1], v[i][2]);
-
     const Vec3 flow = flow_velocity<FLOW>(i);
     Vec3 u1;
     double beta = 0.0;
     if (DRAG) {
-      beta = BEDLOAD::drag_beta((flow - uh).norm(), diameter, rho_fluid, nu_fluid, drag_law);
-      const Vec3 predicted = BEDLOAD::relaxed_velocity(uh, accel, flow, beta * inv_inertia, dtf);
-      beta = BEDLOAD::drag_beta((flow - predicted).norm(), diameter, rho_fluid, nu_fluid, drag_law);
-      u1 = BEDLOAD::relaxed_velocity(uh, accel, flow, beta * inv_inertia, dtf);
+      beta = BEDLOAD::drag_beta((flow - uh).norm(), diameter, beta_coeffs);
+      const Vec3 predicted =
+          BEDLOAD::relaxed_velocity(uh, grain.accel, flow, beta * grain.inv_inertia, dtf);
+      beta = BEDLOAD::drag_beta((flow - predicted).norm(), diameter, beta_coeffs);
+      u1 = BEDLOAD::relaxed_velocity(uh, grain.accel, flow, beta * grain.inv_inertia, dtf);
     } else {
-      u1 = uh + dtf * accel;
+      u1 = uh + dtf * grain.accel;
     }
     for (int k = 0; k < 3; k++) v[i][k] = u1[k];
 
     const Vec3 slip = flow - u1;
-    if (DRAG)
-      for (int k = 0; k < 3; k++) drag_sum[k] += beta * slip[k];
-    for (int k = 0; k < 3; k++) fluid_state[i][k] = flow[k];
-    fluid_state[i][3] = BEDLOAD::particle_reynolds(slip.norm(), diameter, nu_fluid);
-    flow_height[i] = atom->x[i][vertical_axis];
+    if (DRAG) drag_sum += beta * slip;
+    double *state = fluid_state[i];
+    for (int k = 0; k < 3; k++) state[k] = flow[k];
+    state[3] = diameter * slip.norm() * inv_nu;    // particle Reynolds number
+    flow_height[i] = x[i][vertical_axis];
   }
 
   for (int k = 0; k < 3; k++) {

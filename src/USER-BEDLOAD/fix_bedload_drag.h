@@ -70,6 +70,13 @@ class FixBedloadDrag : public Fix {
 
   double dtv, dtf;
 
+  // folded once per run (fold_constants): C_M rho pi/6 and rho pi/6 (mass/length^3, times
+  // d^3 the added and the displaced mass), g times the weight direction (length/time^2),
+  // and the drag law's constants
+  double added_mass_per_d3, displaced_mass_per_d3;
+  BEDLOAD::Vec3 weight_accel;
+  BEDLOAD::DragBetaCoeffs beta_coeffs;
+
   // per-atom output: fluid velocity at the grain centre (3) and particle Reynolds number
   double **fluid_state;    // per grain: flow velocity (3) and Re (the per-atom output)
   double *flow_height;     // height at which that flow was evaluated (lets the next step reuse it)
@@ -87,6 +94,7 @@ class FixBedloadDrag : public Fix {
   };
 
   void parse_args(int narg, char **arg);
+  void fold_constants();
   template <bool WEIGHT> GrainTerms grain_terms(int i) const;
   void check_grains();
   void evaluate_flow_variables();

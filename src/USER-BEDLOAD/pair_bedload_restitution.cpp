@@ -186,7 +186,7 @@ void PairBedloadRestitution::init_style()
                "pair bedload/restitution requires ghost velocities: use 'comm_modify vel yes'");
   if (force->newton_pair == 0 && comm->nprocs > 1)
     error->warning(FLERR, "pair bedload/restitution does not use newton_pair; ignoring it");
-  BEDLOAD::request_full_neighbor_list(neighbor, this, instance_me);
+  BEDLOAD::request_half_newtoff_neighbor_list(neighbor, this, instance_me);
   if (neighbor->delay > 0 || neighbor->every > 1 || !neighbor->dist_check)
     error->warning(FLERR,
                    "pair bedload/restitution: a neighbor list built only every {} steps after a "
@@ -276,14 +276,14 @@ double PairBedloadRestitution::inertial_mass(int i) const
    that relative path at which the centres are r_a + r_b apart and approach.
 ------------------------------------------------------------------------- */
 
-PairBedloadRestitution::EventKind PairBedloadRestitution::next_event(int a, int b, double &tau,
-                                                                     Vec3 &normal) const
+BEDLOAD_ALWAYS_INLINE PairBedloadRestitution::EventKind
+PairBedloadRestitution::next_event(int a, int b, double &tau, Vec3 &normal) const
 {
-  double **x = atom->x;
-  double **v = atom->v;
+  const double *xa = atom->x[a], *xb = atom->x[b];
+  const double *va = atom->v[a], *vb = atom->v[b];
   const double reach = atom->radius[a] + atom->radius[b];
-  const Vec3 r1(x[a][0] - x[b][0], x[a][1] - x[b][1], x[a][2] - x[b][2]);
-  const Vec3 w(v[a][0] - v[b][0], v[a][1] - v[b][1], v[a][2] - v[b][2]);
+  const Vec3 r1(xa[0] - xb[0], xa[1] - xb[1], xa[2] - xb[2]);
+  const Vec3 w(va[0] - vb[0], va[1] - vb[1], va[2] - vb[2]);
   const double start = std::max(path_start[a], path_start[b]);
   const Vec3 r0 = r1 - ((1.0 - start) * update->dt) * w;
   const double along = BEDLOAD::swept_sphere_contact(r0, r1, Vec3::Zero(), reach);
@@ -307,7 +307,7 @@ PairBedloadRestitution::EventKind PairBedloadRestitution::next_event(int a, int 
 }
 
 // is (tau, partner ID) earlier than grain i's best so far? ties go to the lower ID
-bool PairBedloadRestitution::better(double tau, double partner, int i) const
+BEDLOAD_ALWAYS_INLINE bool PairBedloadRestitution::better(double tau, double partner, int i) const
 {
   if (tau != best_tau[i]) return tau < best_tau[i];
   return best_partner[i] < 0.0 || partner < best_partner[i];
@@ -344,43 +344,60 @@ void PairBedloadRestitution::compute(int eflag, int vflag)
     }
 
     // every local grain's earliest event; after the first round only where the grain or a
-    // neighbour changed (the events of unchanged pairs are the same, so are the bests)
+    // neighbour changed (the events of unchanged pairs are the same, so are the bests).
+    // The half list holds a pair of two local grains once and a local-ghost pair in the
+    // local grain's list (on both ranks), so each side is marked from the pair.
     for (int ii = 0; ii < inum; ii++) {
       const int i = ilist[ii];
-      bool again = round == 0 || changed[i] != 0.0;
-      const int *jlist = firstneigh[i];
-      for (int jj = 0; jj < numneigh[i] && !again; jj++)
-        again = changed[jlist[jj] & NEIGHMASK] != 0.0;
-      recompute[i] = again ? 1 : 0;
-      if (!again) continue;
+      recompute[i] = (round == 0 || changed[i] != 0.0) ? 1 : 0;
+    }
+    if (round > 0) {
+      for (int ii = 0; ii < inum; ii++) {
+        const int i = ilist[ii];
+        const bool i_changed = changed[i] != 0.0;
+        const int *jlist = firstneigh[i];
+        const int jnum = numneigh[i];
+        for (int jj = 0; jj < jnum; jj++) {
+          const int j = jlist[jj] & NEIGHMASK;
+          if (changed[j] != 0.0) recompute[i] = 1;
+          if (i_changed && j < nlocal) recompute[j] = 1;
+        }
+      }
+    }
+    for (int ii = 0; ii < inum; ii++) {
+      const int i = ilist[ii];
+      if (!recompute[i]) continue;
       best_tau[i] = kNoEvent;
       best_partner[i] = -1.0;
       best_index[i] = -1;
     }
-    // a pair of two local grains that both look again is evaluated once, from the grain
-    // with the lower ID, for both (the event is the same from either side); every other
-    // neighbour from the grain's own side
+    // each pair once, for whichever of its local grains looks again (a ghost's best is
+    // found by the rank that owns it, from its own copy of the pair)
     for (int ii = 0; ii < inum; ii++) {
       const int i = ilist[ii];
-      if (!recompute[i]) continue;
+      const bool i_again = recompute[i] != 0;
+      const tagint itag = tag[i];
+      const bool i_frozen = frozen(i);
       const int *jlist = firstneigh[i];
-      for (int jj = 0; jj < numneigh[i]; jj++) {
+      const int jnum = numneigh[i];
+      for (int jj = 0; jj < jnum; jj++) {
         const int j = jlist[jj] & NEIGHMASK;
-        if (tag[j] == tag[i] || (frozen(i) && frozen(j))) continue;
-        const bool both = j < nlocal && recompute[j];
-        if (both && tag[j] < tag[i]) continue;
-        const bool i_first = tag[i] < tag[j];
+        const bool j_again = j < nlocal && recompute[j];
+        if (!i_again && !j_again) continue;
+        const tagint jtag = tag[j];
+        if (jtag == itag || (i_frozen && frozen(j))) continue;
+        const bool i_first = itag < jtag;
         double tau;
         Vec3 normal;
         if (next_event(i_first ? i : j, i_first ? j : i, tau, normal) == EVENT_NONE) continue;
-        if (better(tau, static_cast<double>(tag[j]), i)) {
+        if (i_again && better(tau, static_cast<double>(jtag), i)) {
           best_tau[i] = tau;
-          best_partner[i] = static_cast<double>(tag[j]);
+          best_partner[i] = static_cast<double>(jtag);
           best_index[i] = j;
         }
-        if (both && better(tau, static_cast<double>(tag[i]), j)) {
+        if (j_again && better(tau, static_cast<double>(itag), j)) {
           best_tau[j] = tau;
-          best_partner[j] = static_cast<double>(tag[i]);
+          best_partner[j] = static_cast<double>(itag);
           best_index[j] = i;
         }
       }
@@ -398,7 +415,7 @@ void PairBedloadRestitution::compute(int eflag, int vflag)
       if (j < nlocal && tag[j] < tag[i]) continue;    // both local: done from the lower ID
       const bool i_first = tag[i] < tag[j];
       const int a = i_first ? i : j, b = i_first ? j : i;
-      double tau;
+      double tau = 0.0;
       Vec3 n;
       const EventKind kind = next_event(a, b, tau, n);
       // a frozen grain (keyword frozen) has infinite mass: it takes no share of the change

@@ -40,8 +40,8 @@ TEST(ProfileChange, IsWeightedByWhereTheGrainsAre)
   const std::vector<double> u_new{10.0, 20.0, 999.0}, u_old{9.0, 22.0, -5.0};
   const std::vector<double> weight{3.0, 1.0, 0.0};
   // (3*1 + 1*2) / (3*10 + 1*20) = 5/50
-  EXPECT_NEAR(BEDLOAD::weighted_profile_change(u_new.data(), u_old.data(), weight.data(), 3),
-              0.1, kRoundoff);
+  EXPECT_NEAR(BEDLOAD::weighted_profile_change(u_new.data(), u_old.data(), weight.data(), 3), 0.1,
+              kRoundoff);
 }
 
 TEST(ProfileChange, UnchangedIsZeroAndZeroProfileThatChangedIsInfinite)

@@ -71,6 +71,21 @@ TEST(DragLaw, ForceIsAlongSlipAndFiniteAtZeroSlip)
   EXPECT_GT(BEDLOAD::drag_beta(0.0, kD, kRho, kNu, law), 0.0);
 }
 
+TEST(DragLaw, FoldedCoefficientsGiveTheSameBeta)
+{
+  // the per-run folded form fix bedload/drag loops with, against the direct formula
+  for (const BEDLOAD::DragLaw law :
+       {BEDLOAD::DragLaw{}, BEDLOAD::DragLaw{0.0, 24.0}, BEDLOAD::DragLaw{1.1, 0.0}}) {
+    const BEDLOAD::DragBetaCoeffs coeffs = BEDLOAD::drag_beta_coeffs(kRho, kNu, law);
+    for (double d : {0.01, kD, 3.0})
+      for (double speed : {0.0, 1e-3, 2.0, 300.0}) {
+        const double expected = BEDLOAD::drag_beta(speed, d, kRho, kNu, law);
+        EXPECT_NEAR(BEDLOAD::drag_beta(speed, d, coeffs), expected, 1e-14 * expected)
+            << "d = " << d << ", |w| = " << speed;
+      }
+  }
+}
+
 TEST(DragLaw, NewtonRegimeCoefficientTendsToCdInf)
 {
   const BEDLOAD::DragLaw law;
@@ -169,4 +184,32 @@ TEST(ExponentialIntegrator, NoDragIsConstantAccelerationMotion)
       (BEDLOAD::relaxed_displacement(u0, accel, flow, 0.0, h) - (u0 * h + 0.5 * accel * h * h))
           .norm(),
       kRoundoff);
+}
+
+TEST(ExponentialIntegrator, SharedExponentialMatchesSeparatePhiFunctions)
+{
+  // phi1(z/2) and phi2(z) from one expm1(-z/2), on both sides of the series switch
+  for (double z : {0.0, 1e-8, 1e-3, 9.999e-3, 1e-2, 1.0001e-2, 1.9999e-2, 2e-2, 0.3, 1.0, 7.0, 60.0,
+                   1e3, 1e8}) {
+    double phi1_half, phi2_full;
+    BEDLOAD::phi1_half_phi2(z, phi1_half, phi2_full);
+    EXPECT_NEAR(phi1_half, (double) phi1_reference(0.5L * z), 1e-15) << "z = " << z;
+    // e (2 + e) rounds once more than expm1(-z) where z + expm1(-z) cancels (z just
+    // above the switch): 3e-14 there, against 1e-14 for phi2 alone
+    EXPECT_NEAR(phi2_full, (double) phi2_reference(z), 3e-14) << "z = " << z;
+  }
+}
+
+TEST(ExponentialIntegrator, FirstHalfStepIsDisplacementOverHAndVelocityOverHalfH)
+{
+  const Vec3 u0(4.0, -1.5, 0.25), accel(0.0, -588.0, 0.0), flow(80.0, 0.0, 0.0);
+  for (double lambda : {0.0, 1e-3, 0.4, 30.0, 2e3, 1e6}) {
+    const double h = 0.004;
+    Vec3 displacement, half_velocity;
+    BEDLOAD::relaxed_first_half(u0, accel, flow, lambda, h, displacement, half_velocity);
+    const Vec3 x = BEDLOAD::relaxed_displacement(u0, accel, flow, lambda, h);
+    const Vec3 u = BEDLOAD::relaxed_velocity(u0, accel, flow, lambda, h / 2);
+    EXPECT_LT((displacement - x).norm(), kRoundoff * (1.0 + x.norm())) << "lambda = " << lambda;
+    EXPECT_LT((half_velocity - u).norm(), kRoundoff * (1.0 + u.norm())) << "lambda = " << lambda;
+  }
 }

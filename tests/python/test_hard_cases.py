@@ -8,7 +8,8 @@ lmp_bedload and asserts, from its outputs (tests/python/hard_cases.py):
 - no NaN or infinity in the summary or any dump frame, the grain count conserved;
 - no grain inside a bed grain: centre at least d (1 - 1e-6) from every bed grain centre;
 - grain overlaps at the end of every dumped step at most the pair style's tolerance (1% of
-  d) plus 1e-6, when the case runs with enough collision rounds (see the dense cases);
+  d) plus 1e-6, in cases run with enough collision rounds that no step uses them all
+  (asserted: rounds_saturated = 0);
 - kinetic energy never gained in a bed contact or a grain-grain collision (relative 1e-12);
 - work per step bounded: rounds per step at most the cap (counted), bed contacts of one
   grain per step at most maxcontacts (10);
@@ -30,6 +31,10 @@ D = hard_cases.D
 OVERLAP_TOLERANCE = 0.01      # pair bedload/restitution's default tolerance
 ROUND_OFF = 1e-6              # of d, for positions printed with 10 digits
 ENERGY_ROUND_OFF = 1e-12
+# collision rounds for the contact-heavy cases: at the default 100, 0.1-0.8% of the steps
+# of the touching pile, the resting grains and the long run use them all (chains of
+# touching grains resolve one contact per round), at 1000 none does
+ROUNDS = 1000
 USTAR_TAU1 = math.sqrt(1.0 * 1.6 * 980 * 0.5)     # 28.0 cm/s: tau* = 1.0
 USTAR_TAU15 = math.sqrt(1.5 * 1.6 * 980 * 0.5)    # 34.3 cm/s: tau* = 1.5
 
@@ -49,6 +54,9 @@ def assert_stable(found, overlap=OVERLAP_TOLERANCE, rounds_cap=100):
     assert found["summary_finite"] and found["dump_finite"]
     assert found["counts"] == [found["grains"]] and s["grains"] == found["grains"]
     assert found["bed_gap_min"] >= -ROUND_OFF, found["bed_gap_min"]
+    # the overlap bound holds where no step ran out of collision rounds: each case runs
+    # with enough of them (a step that runs out leaves what is left, by design)
+    assert s["rounds_saturated"] == 0, s["rounds_saturated"]
     assert found["overlap_max"] <= overlap + ROUND_OFF, found["overlap_max"]
     assert found["bed_energy_gain_max"] <= ENERGY_ROUND_OFF
     if "collisions" in found:
@@ -71,9 +79,9 @@ def test_sheet_flow_tau_1_up_to_8x_the_eq7_step(tmp_path, dt_factor):
 
 
 def test_sheet_flow_tau_1_5_at_8x_the_eq7_step(tmp_path):
-    found = run_case(tmp_path, 300, bl_run=5, ustar=USTAR_TAU15, dt_factor=8, rounds=3000)
+    found = run_case(tmp_path, 300, bl_run=5, ustar=USTAR_TAU15, dt_factor=8, rounds=10000)
     assert found["summary"]["taustar"] == pytest.approx(1.5, rel=1e-3)
-    assert_stable(found, rounds_cap=3000)
+    assert_stable(found, rounds_cap=10000)
 
 
 def write_data(path, run, positions, length):
@@ -92,13 +100,13 @@ def test_cluster_of_touching_grains_on_the_bed(tmp_path):
             positions.append((k * D + layer * D / 2 + 10.0, pocket * (layer + 1)))
     data = tmp_path / "pile.data"
     write_data(data, 1, positions, 50.0)
-    found = run_case(tmp_path, len(positions), bl_run=1, init=data, length=100)
+    found = run_case(tmp_path, len(positions), bl_run=1, init=data, length=100, rounds=ROUNDS)
     assert_stable(found)
 
 
 def test_grains_at_rest_stay_on_the_bed(tmp_path):
     # u* = 4 cm/s (tau* = 0.02, below the threshold of motion): grains settle and rest
-    found = run_case(tmp_path, 100, bl_run=1, ustar=4.0, length=200)
+    found = run_case(tmp_path, 100, bl_run=1, ustar=4.0, length=200, rounds=ROUNDS)
     assert_stable(found)
     s = found["summary"]
     assert s["resting"] >= 0.8 * 100
@@ -140,7 +148,9 @@ def test_stiff_drag_response_time_a_hundredth_of_the_step(tmp_path):
 
 
 def test_grains_faster_than_one_diameter_per_step(tmp_path):
-    found = run_case(tmp_path, 300, bl_run=5, dt_factor=8)
+    # rounds 3000: at 100 (the default) 1-2% of the steps run out of rounds here, at 1000
+    # still 0.2% (grains pressed together against the bed collide again and again)
+    found = run_case(tmp_path, 300, bl_run=5, dt_factor=8, rounds=3000)
     s = found["summary"]
     frames = list(DumpFile(tmp_path / "grains.dump.gz"))
     fastest = max(float(np.hypot(f["vx"], f["vy"]).max()) for f in frames)
@@ -149,7 +159,7 @@ def test_grains_faster_than_one_diameter_per_step(tmp_path):
 
 
 def test_long_run_over_a_million_particle_steps(tmp_path):
-    found = run_case(tmp_path, 200, bl_run=3, blocks=4, block=1.0, spinup=1.0,
+    found = run_case(tmp_path, 200, bl_run=3, blocks=4, block=1.0, spinup=1.0, rounds=ROUNDS,
                      dump_time=0.1)
     s = found["summary"]
     particle_steps = s["grains"] * (s["steps"] + s["steps"] / 4)   # with the spin-up block
