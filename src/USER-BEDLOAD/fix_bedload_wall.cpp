@@ -436,6 +436,16 @@ template <class BED> void FixBedloadWall::resolve_contacts(const BED &bed)
     if (!(mask[i] & groupbit)) continue;
     double *s_i = peratom[i];
     const double r = radius[i];
+    if (s_i[COL_STATE] != STATE_RESTING) {
+      // clear of the bed over the whole chord (most flying grains): no contact, no
+      // placement, position and velocity as the drag fix left them; only the hop height
+      const double clear = bed.clear_height(r);
+      if (s_i[COL_X0 + 1] > clear && x[i][1] > clear) {
+        if (s_i[COL_STATE] == STATE_HOPPING)
+          s_i[COL_HOP_MAX] = std::max(s_i[COL_HOP_MAX], x[i][1] - plane);
+        continue;
+      }
+    }
     const Vec3 x0(s_i[COL_X0], s_i[COL_X0 + 1], s_i[COL_X0 + 2]);
     const Vec3 v0(s_i[COL_V0], s_i[COL_V0 + 1], s_i[COL_V0 + 2]);
     Vec3 x1(x[i][0], x[i][1], x[i][2]);
@@ -467,8 +477,6 @@ template <class BED> void FixBedloadWall::resolve_contacts(const BED &bed)
           vh = BEDLOAD::without_inward_velocity(vh, touch);
         }
       }
-    } else if (std::min(x0[1], x1[1]) > bed.clear_height(r)) {
-      // clear of the bed over the whole chord: nothing to search (most flying grains)
     } else {
       double s_a = 0.0;    // fraction of the step at the start of the current chord
       Vec3 xa = x0, wa = v0, xb = x1;
