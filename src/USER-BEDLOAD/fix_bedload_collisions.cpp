@@ -7,6 +7,7 @@
 
 #include "atom.h"
 #include "bedload_common.h"
+#include "bedload_text.h"
 #include "comm.h"
 #include "domain.h"
 #include "error.h"
@@ -175,13 +176,17 @@ void FixBedloadCollisions::flush_events()
   const std::vector<double> all =
       BEDLOAD::gather_sorted_rows(world, event_buffer, kEventFields, {0, 1, 2, 3});
   if (!events_fp) return;
+  BEDLOAD::TextRows text;
   for (size_t r = 0; r < all.size() / kEventFields; r++) {
     const double *row = &all[r * kEventFields];
-    fmt::print(events_fp, "{} {:.15g} {} {}", static_cast<bigint>(row[0]), row[1],
-               static_cast<tagint>(row[2]), static_cast<tagint>(row[3]));
-    for (int k = 4; k < kEventFields; k++) fmt::print(events_fp, " {:.15g}", row[k]);
-    fputc('\n', events_fp);
+    text.field(static_cast<long long>(row[0]))
+        .field(row[1], 15)
+        .field(static_cast<long long>(row[2]))
+        .field(static_cast<long long>(row[3]));
+    for (int k = 4; k < kEventFields; k++) text.field(row[k], 15);
+    text.end_row();
   }
+  text.write(events_fp);
   fflush(events_fp);
 }
 

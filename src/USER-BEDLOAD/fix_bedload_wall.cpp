@@ -8,6 +8,7 @@
 
 #include "atom.h"
 #include "bedload_common.h"
+#include "bedload_text.h"
 #include "comm.h"
 #include "domain.h"
 #include "error.h"
@@ -705,6 +706,7 @@ template <class BED> bool FixBedloadWall::keep_off(const BED &bed, int i)
 {
   double **x = atom->x;
   double **v = atom->v;
+  if (x[i][1] > bed.clear_height(atom->radius[i])) return false;    // touches no bed grain
   const Vec3 position(x[i][0], x[i][1], x[i][2]);
   const BEDLOAD::BedTouch touch = bed.settle(position, atom->radius[i]);
   if (touch.count == 0) return false;
@@ -733,19 +735,25 @@ void FixBedloadWall::flush_events()
   const std::vector<double> all =
       BEDLOAD::gather_sorted_rows(world, event_buffer, kEventFields, {1, 2, 3, 0});
   if (!events_fp) return;
+  BEDLOAD::TextRows text;
   for (size_t r = 0; r < all.size() / kEventFields; r++) {
     const double *row = &all[r * kEventFields];
-    if (row[0] == 0.0)
-      fmt::print(events_fp,
-                 "c {} {:.15g} {} {:.15g} {:.15g} {:.10g} {:.15g} {:.15g} {:.15g} {:.15g} "
-                 "{:.10g} {:.10g}\n",
-                 static_cast<bigint>(row[1]), row[2], static_cast<tagint>(row[3]), row[4], row[5],
-                 row[6], row[7], row[8], row[9], row[10], row[11], row[12]);
-    else
-      fmt::print(events_fp, "h {} {:.15g} {} {:.15g} {:.15g} {:.15g} {:.15g}\n",
-                 static_cast<bigint>(row[1]), row[2], static_cast<tagint>(row[3]), row[4], row[5],
-                 row[6], row[7]);
+    const bool contact = row[0] == 0.0;
+    text.field(contact ? "c" : "h")
+        .field(static_cast<long long>(row[1]))
+        .field(row[2], 15)
+        .field(static_cast<long long>(row[3]));
+    if (contact) {
+      // x y alpha u_in v_in u_out v_out angle_in angle_out
+      text.field(row[4], 15).field(row[5], 15).field(row[6], 10);
+      for (int k = 7; k <= 10; k++) text.field(row[k], 15);
+      text.field(row[11], 10).field(row[12], 10);
+    } else {
+      for (int k = 4; k <= 7; k++) text.field(row[k], 15);
+    }
+    text.end_row();
   }
+  text.write(events_fp);
   fflush(events_fp);
 }
 
