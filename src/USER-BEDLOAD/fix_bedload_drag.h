@@ -39,13 +39,6 @@ class FixBedloadDrag : public Fix {
   double memory_usage() override;
   void *extract(const char *, int &) override;
 
-  // Inertial mass of a grain (mass units): grain mass plus added mass C_M rho V.
-  // Every BEDLOAD style accelerates grains with this mass (see doc/fix_bedload_drag.rst).
-  double inertial_mass(double mass, double radius) const
-  {
-    return mass + added_mass_coeff * rho_fluid * BEDLOAD::sphere_volume(2.0 * radius);
-  }
-
  private:
   // fluid and drag law
   double rho_fluid, nu_fluid;    // density (mass/length^3), kinematic viscosity (length^2/time)
@@ -71,7 +64,8 @@ class FixBedloadDrag : public Fix {
   double dtv, dtf;
 
   // folded once per run (fold_constants): C_M rho pi/6 and rho pi/6 (mass/length^3, times
-  // d^3 the added and the displaced mass), g times the weight direction (length/time^2),
+  // d^3 the added and the displaced mass; the inertial mass m + C_M rho V is the one every
+  // BEDLOAD style accelerates grains with, see doc/fix_bedload_drag.rst), g times the weight direction (length/time^2),
   // and the drag law's constants
   double added_mass_per_d3, displaced_mass_per_d3;
   BEDLOAD::Vec3 weight_accel;
