@@ -60,17 +60,10 @@ inline double drag_coefficient_cd(double reynolds, const DragLaw &law)
   return law.cd_inf + law.c_re / reynolds;
 }
 
-// Drag force per unit slip velocity (mass/time): F_drag = beta * (U - u_p).
-// Written as C_D |w| = cd_inf |w| + c_re nu / d so that it stays finite at Re -> 0.
-inline double drag_beta(double slip_speed, double diameter, double rho_fluid, double nu,
-                        const DragLaw &law)
-{
-  return 0.5 * rho_fluid * sphere_projected_area(diameter) *
-      (law.cd_inf * slip_speed + law.c_re * nu / diameter);
-}
-
-// The same law with the fluid's and the law's constants folded once per run, for loops
-// over grains: beta = d^2 per_speed_d2 |w| + d constant_d (no division per grain).
+// Drag force per unit slip velocity (mass/time): F_drag = beta * (U - u_p), with
+// beta = 0.5 rho (pi/4) d^2 C_D |w|, written as C_D |w| = cd_inf |w| + c_re nu / d so that
+// it stays finite at Re -> 0. The fluid's and the law's constants fold into two numbers
+// (once per run in loops over grains): beta = d (d per_speed_d2 |w| + constant_d).
 struct DragBetaCoeffs {
   double per_speed_d2 = 0.0;    // 0.5 rho (pi/4) cd_inf (mass/length^4)
   double constant_d = 0.0;      // 0.5 rho (pi/4) c_re nu (mass/(length time))
@@ -87,6 +80,12 @@ inline DragBetaCoeffs drag_beta_coeffs(double rho_fluid, double nu, const DragLa
 BEDLOAD_ALWAYS_INLINE double drag_beta(double slip_speed, double diameter, const DragBetaCoeffs &c)
 {
   return diameter * (diameter * c.per_speed_d2 * slip_speed + c.constant_d);
+}
+
+inline double drag_beta(double slip_speed, double diameter, double rho_fluid, double nu,
+                        const DragLaw &law)
+{
+  return drag_beta(slip_speed, diameter, drag_beta_coeffs(rho_fluid, nu, law));
 }
 
 inline Vec3 drag_force(const Vec3 &slip, double diameter, double rho_fluid, double nu,

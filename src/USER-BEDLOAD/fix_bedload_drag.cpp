@@ -70,10 +70,9 @@ FixBedloadDrag::FixBedloadDrag(LAMMPS *lmp, int narg, char **arg) :
 
   FixBedloadDrag::grow_arrays(atom->nmax);
   atom->add_callback(Atom::GROW);
-  for (int i = 0; i < atom->nlocal; i++) {
+  // grow_arrays set every flow_height to NaN (nothing to reuse yet)
+  for (int i = 0; i < atom->nlocal; i++)
     for (int k = 0; k < 4; k++) fluid_state[i][k] = 0.0;
-    flow_height[i] = std::numeric_limits<double>::quiet_NaN();
-  }
 }
 
 /* ---------------------------------------------------------------------- */
@@ -537,7 +536,6 @@ template <int FLOW, bool DRAG, bool WEIGHT> void FixBedloadDrag::second_half()
   const int *mask = atom->mask;
   const int nlocal = (igroup == atom->firstgroup) ? atom->nfirst : atom->nlocal;
   if (atom->nmax > nmax_state) grow_arrays(atom->nmax);
-  const double inv_nu = 1.0 / nu_fluid;
 
   Vec3 drag_sum = Vec3::Zero();
   Vec3 weight_sum = Vec3::Zero();
@@ -567,7 +565,7 @@ template <int FLOW, bool DRAG, bool WEIGHT> void FixBedloadDrag::second_half()
     if (DRAG) drag_sum += beta * slip;
     double *state = fluid_state[i];
     for (int k = 0; k < 3; k++) state[k] = flow[k];
-    state[3] = diameter * slip.norm() * inv_nu;    // particle Reynolds number
+    state[3] = BEDLOAD::particle_reynolds(slip.norm(), diameter, nu_fluid);
     flow_height[i] = x[i][vertical_axis];
   }
 

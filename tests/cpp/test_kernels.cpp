@@ -71,15 +71,16 @@ TEST(DragLaw, ForceIsAlongSlipAndFiniteAtZeroSlip)
   EXPECT_GT(BEDLOAD::drag_beta(0.0, kD, kRho, kNu, law), 0.0);
 }
 
-TEST(DragLaw, FoldedCoefficientsGiveTheSameBeta)
+TEST(DragLaw, FoldedCoefficientsGiveHalfRhoACdSpeed)
 {
-  // the per-run folded form fix bedload/drag loops with, against the direct formula
+  // the per-run folded form fix bedload/drag loops with, against 0.5 rho (pi/4) d^2 C_D |w|
   for (const BEDLOAD::DragLaw law :
        {BEDLOAD::DragLaw{}, BEDLOAD::DragLaw{0.0, 24.0}, BEDLOAD::DragLaw{1.1, 0.0}}) {
     const BEDLOAD::DragBetaCoeffs coeffs = BEDLOAD::drag_beta_coeffs(kRho, kNu, law);
     for (double d : {0.01, kD, 3.0})
       for (double speed : {0.0, 1e-3, 2.0, 300.0}) {
-        const double expected = BEDLOAD::drag_beta(speed, d, kRho, kNu, law);
+        const double expected =
+            0.5 * kRho * M_PI / 4 * d * d * (law.cd_inf * speed + law.c_re * kNu / d);
         EXPECT_NEAR(BEDLOAD::drag_beta(speed, d, coeffs), expected, 1e-14 * expected)
             << "d = " << d << ", |w| = " << speed;
       }
