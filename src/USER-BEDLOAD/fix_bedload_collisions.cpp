@@ -119,6 +119,15 @@ void FixBedloadCollisions::count(int i)
   if (atom->mask[i] & groupbit) peratom[i][0] += 1.0;
 }
 
+void FixBedloadCollisions::record_point(const Vec3 &point)
+{
+  recorded += 1.0;
+  if (point[1] >= ylo && point[1] < yhi) {
+    const int bin = std::min(nbins - 1, static_cast<int>((point[1] - ylo) / (yhi - ylo) * nbins));
+    histogram[bin] += 1.0;
+  }
+}
+
 void FixBedloadCollisions::record(int a, int b, double tau, const Vec3 &n, const Vec3 &dva,
                                   const Vec3 &dvb)
 {

@@ -45,6 +45,10 @@ class FixBedloadCollisions : public FixBedloadPerAtom {
   // fraction tau of the step, normal n from b to a, velocity changes dva and dvb
   void record(int a, int b, double tau, const BEDLOAD::Vec3 &n, const BEDLOAD::Vec3 &dva,
               const BEDLOAD::Vec3 &dvb);
+  // a collision resolved in pair bedload/restitution's contact solve, where a cluster's
+  // impulses act together: only its contact point enters the height PDF (no event row,
+  // since no velocity change belongs to it alone)
+  void record_point(const BEDLOAD::Vec3 &point);
 
  private:
   int nbins;

@@ -720,6 +720,26 @@ template <class BED> bool FixBedloadWall::keep_off(const BED &bed, int i)
   return true;
 }
 
+bool FixBedloadWall::hold_on_bed(int i)
+{
+  if (!(atom->mask[i] & groupbit)) return false;
+  return bed_style == BED_FLAT ? hold_on(bed_plane, i) : hold_on(bed_row, i);
+}
+
+template <class BED> bool FixBedloadWall::hold_on(const BED &bed, int i)
+{
+  double **x = atom->x;
+  double **v = atom->v;
+  if (x[i][1] > bed.clear_height(atom->radius[i])) return false;    // touches no bed grain
+  const BEDLOAD::BedTouch touch = bed.settle(Vec3(x[i][0], x[i][1], x[i][2]), atom->radius[i]);
+  if (touch.count == 0) return false;
+  const Vec3 velocity(v[i][0], v[i][1], v[i][2]);
+  const Vec3 held = BEDLOAD::without_inward_velocity(velocity, touch);
+  if (held == velocity) return false;
+  for (int k = 0; k < 3; k++) v[i][k] = held[k];
+  return true;
+}
+
 void FixBedloadWall::post_run()
 {
   if (!events_path.empty()) flush_events();

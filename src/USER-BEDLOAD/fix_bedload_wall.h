@@ -71,6 +71,9 @@ class FixBedloadWall : public FixBedloadPerAtom {
   // for pair bedload/restitution: a grain of the group pushed into the bed by a collision
   // is put back on its surface without velocity into it; true if it was moved or slowed
   bool keep_off_bed(int i);
+  // for the pair's contact solve: removes the velocity of grain i into the bed where it
+  // touches it, without moving it; true if the velocity changed
+  bool hold_on_bed(int i);
 
  private:
   // bed
@@ -137,6 +140,7 @@ class FixBedloadWall : public FixBedloadPerAtom {
   template <class BED> void resolve_contacts(const BED &bed);
   template <class BED> void hold_resting(const BED &bed);
   template <class BED> bool keep_off(const BED &bed, int i);
+  template <class BED> bool hold_on(const BED &bed, int i);
   double rest_threshold(int i) const;
   void record_contact(int i, double time, const BEDLOAD::Vec3 &at, const BEDLOAD::Vec3 &normal,
                       const BEDLOAD::Vec3 &v_in, const BEDLOAD::Vec3 &v_out);

@@ -32,27 +32,61 @@
 #include "update.h"
 #include "utils.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <limits>
+#include <string>
 #include <vector>
 
 using namespace LAMMPS_NS;
 using BEDLOAD::Vec3;
 
 namespace {
-enum { COMM_STATE, COMM_BEST };
+// forward communication: x, v, path_start, changed | best event | contacts per grain |
+// v | x and the moved flag
+enum { COMM_STATE, COMM_BEST, COMM_COUNT, COMM_VEL, COMM_POS };
 constexpr double kNoEvent = std::numeric_limits<double>::infinity();
 constexpr double kSeparateKey = 2.0;    // push-aparts (keys in [2, 3)) after every collision
+constexpr int kDefaultRounds = 10;
+constexpr int kDefaultIterations = 200;
+// pairs closer than (1 + kNearGap)(r_i + r_j) at the end of the rounds enter the solve as
+// resting contacts, so that its impulses cannot drive touching grains into each other
+constexpr double kNearGap = 0.01;
+// the solve pushes overlapping pairs apart to this fraction of the tolerance, so that the
+// simultaneous (Jacobi) pushes of a grain's pairs settle below the tolerance
+constexpr double kPushTarget = 0.5;
+constexpr double kEnergyRoundOff = 1e-12;
+// compute pair outputs (1-based in the doc page)
+enum {
+  OUT_COLLISIONS,
+  OUT_TOTAL,
+  OUT_ROUNDS,
+  OUT_SEPARATIONS,
+  OUT_EXHAUSTED,
+  OUT_CONTACTS,
+  OUT_VITER,
+  OUT_PITER,
+  OUT_OVERLAP,
+  OUT_MISSED,
+  OUT_UNCONVERGED,
+  OUT_FALLBACKS,
+  OUT_SOLVED,
+  NOUT
+};
 }    // namespace
 
 /* ---------------------------------------------------------------------- */
 
 PairBedloadRestitution::PairBedloadRestitution(LAMMPS *lmp) :
-    Pair(lmp), e_p(nullptr), f_p(nullptr), cut(nullptr), maxrad(nullptr), max_rounds(100),
-    overlap_tolerance(0.01), path_start(nullptr), best_tau(nullptr), best_partner(nullptr),
-    best_index(nullptr), changed(nullptr), recompute(nullptr), nmax_work(0), total_collisions(0.0),
-    frozen_groupbit(0), comm_mode(COMM_STATE), inertia_rho(0.0), inertia_cm(0.0), wall(nullptr),
+    Pair(lmp), e_p(nullptr), f_p(nullptr), cut(nullptr), maxrad(nullptr), max_rounds(kDefaultRounds),
+    overlap_tolerance(0.01), solve_enabled(true), max_iterations(kDefaultIterations),
+    rest_auto(true), rest_speed_set(0.0), gravity(0.0), path_start(nullptr), best_tau(nullptr),
+    best_partner(nullptr), best_index(nullptr), changed(nullptr), recompute(nullptr), nmax_work(0),
+    total_collisions(0.0), frozen_groupbit(0), comm_mode(COMM_STATE), solve_count(nullptr),
+    v_before(nullptr), contact_start(nullptr), run_missed(0.0), total_missed(0.0),
+    total_unconverged(0.0), total_fallbacks(0.0), missed_warned(false), inertia_rho(0.0), inertia_cm(0.0), wall(nullptr),
     stats(nullptr)
 {
   BEDLOAD::cite_model(lmp);
@@ -61,9 +95,10 @@ PairBedloadRestitution::PairBedloadRestitution(LAMMPS *lmp) :
   writedata = 1;
   no_virial_fdotr_compute = 1;
   comm_forward = 8;
-  nextra = 5;
+  nextra = NOUT;
   pvector = new double[nextra];
   for (int k = 0; k < nextra; k++) pvector[k] = 0.0;
+  for (double &value : solve_out) value = 0.0;
 }
 
 PairBedloadRestitution::~PairBedloadRestitution()
@@ -131,10 +166,46 @@ void PairBedloadRestitution::settings(int narg, char **arg)
                    arg[iarg + 1]);
       frozen_groupbit = group->bitmask[igroup];
       iarg += 2;
+    } else if (strcmp(arg[iarg], "solve") == 0) {
+      if (iarg + 1 >= narg)
+        error->all(FLERR, "pair bedload/restitution: keyword 'solve' needs yes or no");
+      const std::string value = arg[iarg + 1];
+      if (value == "yes" || value == "on")
+        solve_enabled = true;
+      else if (value == "no" || value == "off")
+        solve_enabled = false;
+      else
+        error->all(FLERR, "pair bedload/restitution: keyword 'solve' needs yes or no, got '{}'",
+                   value);
+      iarg += 2;
+    } else if (strcmp(arg[iarg], "iterations") == 0) {
+      if (iarg + 1 >= narg)
+        error->all(FLERR, "pair bedload/restitution: keyword 'iterations' needs a value");
+      max_iterations = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
+      if (max_iterations < 1 || max_iterations > 1000000)
+        error->all(FLERR,
+                   "pair bedload/restitution: keyword 'iterations' needs 1 <= N <= 1000000, got {}",
+                   arg[iarg + 1]);
+      iarg += 2;
+    } else if (strcmp(arg[iarg], "rest") == 0) {
+      if (iarg + 1 >= narg)
+        error->all(FLERR, "pair bedload/restitution: keyword 'rest' needs auto or a speed");
+      if (strcmp(arg[iarg + 1], "auto") == 0) {
+        rest_auto = true;
+      } else {
+        rest_auto = false;
+        rest_speed_set = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+        if (!(rest_speed_set >= 0.0) || !std::isfinite(rest_speed_set))
+          error->all(FLERR,
+                     "pair bedload/restitution: keyword 'rest' needs auto or a finite speed >= 0, "
+                     "got {}",
+                     arg[iarg + 1]);
+      }
+      iarg += 2;
     } else {
       error->all(FLERR,
                  "pair bedload/restitution: unknown keyword '{}' (valid: rounds, tolerance, "
-                 "frozen)",
+                 "frozen, solve, iterations, rest)",
                  arg[iarg]);
     }
   }
@@ -201,7 +272,7 @@ void PairBedloadRestitution::init_style()
   MPI_Allreduce(local.data(), maxrad, ntypes + 1, MPI_DOUBLE, MPI_MAX, world);
 
   // same inertial mass as fix bedload/drag: m + C_M rho V; the bed, for squeezed grains
-  inertia_rho = inertia_cm = 0.0;
+  inertia_rho = inertia_cm = gravity = 0.0;
   wall = nullptr;
   stats = nullptr;
   for (int i = 0; i < modify->nfix; i++) {
@@ -214,6 +285,8 @@ void PairBedloadRestitution::init_style()
         inertia_rho = *rho;
         inertia_cm = *cm;
       }
+      auto *g = static_cast<double *>(fix->extract("gravity", dim));
+      gravity = g ? *g : 0.0;
     } else if (strcmp(fix->style, "bedload/wall") == 0 && !wall) {
       wall = static_cast<FixBedloadWall *>(fix);
     } else if (strcmp(fix->style, "bedload/collisions") == 0 && !stats) {
@@ -248,6 +321,9 @@ void PairBedloadRestitution::free_work()
   memory->destroy(best_index);
   memory->destroy(changed);
   memory->destroy(recompute);
+  memory->destroy(solve_count);
+  memory->destroy(v_before);
+  memory->destroy(contact_start);
 }
 
 void PairBedloadRestitution::grow_work()
@@ -262,6 +338,27 @@ void PairBedloadRestitution::grow_work()
   memory->create(best_index, nmax_work, "pair:best_index");
   memory->create(changed, nmax_work, "pair:changed");
   memory->create(recompute, nmax_work, "pair:recompute");
+  memory->create(solve_count, nmax_work, "pair:solve_count");
+  memory->create(v_before, 3 * nmax_work, "pair:v_before");
+  memory->create(contact_start, nmax_work, "pair:contact_start");
+}
+
+// rebound speed below which a contact of a and b rests: the larger of the two grains'
+// (a frozen grain has none)
+double PairBedloadRestitution::rest_speed(int a, int b) const
+{
+  if (!rest_auto) return rest_speed_set;
+  if (gravity <= 0.0) return 0.0;
+  double speed = 0.0;
+  for (const int i : {a, b}) {
+    if (frozen(i)) continue;
+    const double d = 2.0 * atom->radius[i];
+    const double g_eff = BEDLOAD::submerged_gravity(gravity, atom->rmass[i],
+                                                    BEDLOAD::sphere_volume(d), inertia_rho,
+                                                    inertia_cm);
+    speed = std::max(speed, BEDLOAD::rest_speed(g_eff, d, update->dt));
+  }
+  return speed;
 }
 
 double PairBedloadRestitution::inertial_mass(int i) const
@@ -292,6 +389,9 @@ PairBedloadRestitution::next_event(int a, int b, double &tau, Vec3 &normal) cons
     const Vec3 at = r0 + along * (r1 - r0);
     const double distance = at.norm();
     normal = distance > 0.0 ? Vec3(at / distance) : Vec3(0.0, 1.0, 0.0);
+    // too slow to rebound (the rest rule): a resting contact, for the contact solve
+    if (solve_enabled && f_p[atom->type[a]][atom->type[b]] * -w.dot(normal) < rest_speed(a, b))
+      return EVENT_REST;
     return EVENT_COLLIDE;
   }
   // pushed apart to exactly the allowed distance, so a margin keeps round-off from
@@ -336,6 +436,8 @@ void PairBedloadRestitution::compute(int eflag, int vflag)
   double step_collisions = 0.0, step_separations = 0.0;
   int rounds = 0;
   bool exhausted = true;
+  int rest_seen = 0;    // a resting contact was found (this rank)
+  int rest_any = 0;     // ... on any rank
 
   for (int round = 0; round < max_rounds; round++) {
     if (round > 0) {
@@ -389,7 +491,12 @@ void PairBedloadRestitution::compute(int eflag, int vflag)
         const bool i_first = itag < jtag;
         double tau;
         Vec3 normal;
-        if (next_event(i_first ? i : j, i_first ? j : i, tau, normal) == EVENT_NONE) continue;
+        const EventKind kind = next_event(i_first ? i : j, i_first ? j : i, tau, normal);
+        if (kind == EVENT_NONE) continue;
+        if (kind == EVENT_REST) {
+          rest_seen = 1;
+          continue;
+        }
         if (i_again && better(tau, static_cast<double>(jtag), i)) {
           best_tau[i] = tau;
           best_partner[i] = static_cast<double>(jtag);
@@ -469,20 +576,407 @@ void PairBedloadRestitution::compute(int eflag, int vflag)
       }
     }
     rounds++;
-    int applied_any = 0;
-    MPI_Allreduce(&applied, &applied_any, 1, MPI_INT, MPI_SUM, world);
-    if (applied_any == 0) {
+    int local_flags[2] = {applied, rest_seen}, global_flags[2] = {0, 0};
+    MPI_Allreduce(local_flags, global_flags, 2, MPI_INT, MPI_SUM, world);
+    rest_any = global_flags[1];
+    if (global_flags[0] == 0) {
       exhausted = false;
       break;
     }
   }
 
+  // what the rounds leave (resting contacts, or all that is left when they ran out) is
+  // solved together
+  for (double &value : solve_out) value = 0.0;
+  if (solve_enabled && (exhausted || rest_any > 0)) contact_solve(step_collisions);
+
   total_collisions += step_collisions;
-  pvector[0] = step_collisions;
-  pvector[1] = total_collisions;
-  pvector[2] = comm->me == 0 ? rounds : 0.0;
-  pvector[3] = step_separations;
-  pvector[4] = (comm->me == 0 && exhausted) ? 1.0 : 0.0;
+  const bool root = comm->me == 0;
+  pvector[OUT_COLLISIONS] = step_collisions;
+  pvector[OUT_TOTAL] = total_collisions;
+  pvector[OUT_ROUNDS] = root ? rounds : 0.0;
+  pvector[OUT_SEPARATIONS] = step_separations;
+  pvector[OUT_EXHAUSTED] = (root && exhausted) ? 1.0 : 0.0;
+  pvector[OUT_CONTACTS] = solve_out[0];
+  pvector[OUT_VITER] = root ? solve_out[1] : 0.0;
+  pvector[OUT_PITER] = root ? solve_out[2] : 0.0;
+  pvector[OUT_OVERLAP] = root ? solve_out[3] : 0.0;
+  pvector[OUT_MISSED] = root ? total_missed : 0.0;
+  pvector[OUT_UNCONVERGED] = root ? total_unconverged : 0.0;
+  pvector[OUT_FALLBACKS] = root ? total_fallbacks : 0.0;
+  pvector[OUT_SOLVED] = solve_out[4];
+  if (update->ntimestep == update->laststep) warn_missed(true);
+}
+
+/* ----------------------------------------------------------------------
+   one warning per run for the steps whose contacts were left overlapping by
+   more than the tolerance: at the run's last step, or at the next run's setup
+   when a fix stopped the run before it
+------------------------------------------------------------------------- */
+
+void PairBedloadRestitution::warn_missed(bool at_end)
+{
+  if (run_missed > 0.0 && !missed_warned && comm->me == 0)
+    error->warning(FLERR,
+                   "pair bedload/restitution: {} step(s) of the {}run left grains overlapping "
+                   "by more than the tolerance {} after {} iterations of the contact solve "
+                   "(compute pair output 10 counts them): use a smaller step, or raise "
+                   "'iterations'",
+                   static_cast<bigint>(run_missed), at_end ? "" : "last ", overlap_tolerance,
+                   max_iterations);
+  missed_warned = true;
+}
+
+void PairBedloadRestitution::setup()
+{
+  warn_missed(false);
+  run_missed = 0.0;
+  missed_warned = false;
+}
+
+/* ----------------------------------------------------------------------
+   Contact solve (doc page, "Enduring contacts"): every pair the rounds left
+   with a pending event (a resting contact, or anything once the rounds ran
+   out) and every pair touching at the end of the rounds is a contact. Their
+   impulses are solved together (projected Jacobi with mass splitting) to the
+   Newton impact law for impacting contacts and non-penetration for resting
+   ones, the bed taking part as a projection of each grain's velocity; then
+   each grain moves on with its new velocity from its first contact of the
+   step (Moreau), and overlaps left above the tolerance are projected away in
+   position only. Returns true when it ran.
+------------------------------------------------------------------------- */
+
+bool PairBedloadRestitution::contact_solve(double &step_collisions)
+{
+  double **x = atom->x;
+  double **v = atom->v;
+  const tagint *tag = atom->tag;
+  const int *type = atom->type;
+  const int nlocal = atom->nlocal;
+  const int nall = nlocal + atom->nghost;
+  const double dt = update->dt;
+  comm_mode = COMM_STATE;    // ghosts as the last round left them
+  BEDLOAD::forward_comm(comm, this);
+
+  // 1. the contacts: pending events (normal and time at contact) and touching pairs
+  contacts.clear();
+  for (int i = 0; i < nall; i++) solve_count[i] = 0.0;
+  for (int i = 0; i < nlocal; i++) contact_start[i] = 1.0;
+  const int inum = list->inum;
+  const int *ilist = list->ilist;
+  const int *numneigh = list->numneigh;
+  int **firstneigh = list->firstneigh;
+  double min_reach = std::numeric_limits<double>::infinity();
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    const int *jlist = firstneigh[i];
+    const int jnum = numneigh[i];
+    for (int jj = 0; jj < jnum; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      if (tag[j] == tag[i] || (frozen(i) && frozen(j))) continue;
+      const int a = tag[i] < tag[j] ? i : j, b = tag[i] < tag[j] ? j : i;
+      double tau = 1.0;
+      Vec3 n;
+      const EventKind kind = next_event(a, b, tau, n);
+      const double reach = atom->radius[a] + atom->radius[b];
+      if (kind != EVENT_COLLIDE && kind != EVENT_REST) {
+        const Vec3 r(x[a][0] - x[b][0], x[a][1] - x[b][1], x[a][2] - x[b][2]);
+        const double near = reach * (1.0 + kNearGap);
+        if (r.squaredNorm() >= near * near) continue;
+        const double distance = r.norm();
+        n = distance > 0.0 ? Vec3(r / distance) : Vec3(0.0, 1.0, 0.0);
+        tau = 1.0;
+      }
+      Contact c;
+      c.a = a;
+      c.b = b;
+      c.tau = tau;
+      c.fast = kind == EVENT_COLLIDE;
+      c.solve.normal = n;
+      contacts.push_back(c);
+      min_reach = std::min(min_reach, reach);
+      for (const int k : {a, b})
+        if (k < nlocal) {
+          solve_count[k] += 1.0;
+          contact_start[k] = std::min(contact_start[k], tau);
+        }
+    }
+  }
+  int any_local = contacts.empty() ? 0 : 1, any = 0;
+  MPI_Allreduce(&any_local, &any, 1, MPI_INT, MPI_MAX, world);
+  if (any == 0) return false;
+  double reach_all = min_reach;
+  MPI_Allreduce(&min_reach, &reach_all, 1, MPI_DOUBLE, MPI_MIN, world);
+  comm_mode = COMM_COUNT;
+  BEDLOAD::forward_comm(comm, this);
+  build_adjacency();
+
+  // 2. velocities: targets from the velocities before the solve; a solve that would gain
+  // kinetic energy (simultaneous restitution can) is redone without restitution, which
+  // cannot (each update then lowers the energy)
+  for (int i = 0; i < nlocal; i++)
+    if (solve_count[i] > 0.0)
+      for (int k = 0; k < 3; k++) v_before[3 * i + k] = v[i][k];
+  auto set_targets = [&](bool restitution) {
+    for (Contact &c : contacts) {
+      const int a = c.a, b = c.b;
+      c.solve.split_mass =
+          BEDLOAD::split_mass(inverse_mass(a), static_cast<int>(solve_count[a]), inverse_mass(b),
+                              static_cast<int>(solve_count[b]));
+      const Vec3 w0(v[a][0] - v[b][0], v[a][1] - v[b][1], v[a][2] - v[b][2]);
+      BEDLOAD::set_contact_targets(c.solve, w0, e_p[type[a]][type[b]], f_p[type[a]][type[b]],
+                                   c.fast, restitution);
+    }
+  };
+  // converged when no target is missed by more than a tenth of the overlap tolerance per
+  // step (velocity)
+  const double velocity_tolerance = 0.1 * overlap_tolerance * reach_all / dt;
+  const double energy_before = kinetic_energy_in_solve();
+  set_targets(true);
+  bool converged = true;
+  int viter = velocity_iterations(velocity_tolerance, converged);
+  if (kinetic_energy_in_solve() > energy_before * (1.0 + kEnergyRoundOff)) {
+    restore_velocities();
+    set_targets(false);
+    viter += velocity_iterations(velocity_tolerance, converged);
+    total_fallbacks += 1.0;
+  }
+  if (!converged) total_unconverged += 1.0;
+
+  // collisions resolved in the solve: fast approaches that took an impulse
+  double solved = 0.0, contacts_here = 0.0;
+  for (const Contact &c : contacts) {
+    if (c.a < nlocal) contacts_here += 1.0;    // each contact once: on the lower ID's rank
+    if (!c.fast || c.solve.normal_impulse <= 0.0) continue;
+    if (c.a < nlocal) solved += 1.0;
+    if (stats) {
+      for (const int k : {c.a, c.b})
+        if (k < nlocal) stats->count(k);
+      if (c.a < nlocal) {
+        // contact point: a's centre at contact, r_a back along the normal
+        const int a = c.a;
+        const double back = (1.0 - c.tau) * dt;
+        Vec3 point;
+        for (int k = 0; k < 3; k++)
+          point[k] = x[a][k] - back * v_before[3 * a + k] - atom->radius[a] * c.solve.normal[k];
+        stats->record_point(point);
+      }
+    }
+  }
+  step_collisions += solved;
+
+  // 3. positions: from its first contact of the step on, a grain moves with its new
+  // velocity (the velocity change times the rest of the step)
+  for (int i = 0; i < nall; i++) changed[i] = 0.0;
+  for (int i = 0; i < nlocal; i++) {
+    if (solve_count[i] == 0.0 || frozen(i)) continue;
+    const double rest_of_step = (1.0 - contact_start[i]) * dt;
+    for (int k = 0; k < 3; k++) x[i][k] += rest_of_step * (v[i][k] - v_before[3 * i + k]);
+    changed[i] = 1.0;
+    if (wall) wall->keep_off_bed(i);
+  }
+  comm_mode = COMM_POS;
+  BEDLOAD::forward_comm(comm, this);
+  double worst = 0.0;
+  const int piter = position_iterations(worst);
+  if (worst > overlap_tolerance * (1.0 + 1e-9)) {
+    run_missed += 1.0;
+    total_missed += 1.0;
+  }
+  solve_out[0] = contacts_here;
+  solve_out[1] = viter;
+  solve_out[2] = piter;
+  solve_out[3] = worst;
+  solve_out[4] = solved;
+  return true;
+}
+
+/* ----------------------------------------------------------------------
+   each local grain's contacts in the order of its partners' atom IDs, so that
+   the sums of impulses and displacements on a grain do not depend on the
+   order of the neighbor list or on the decomposition
+------------------------------------------------------------------------- */
+
+void PairBedloadRestitution::build_adjacency()
+{
+  const int nlocal = atom->nlocal;
+  const tagint *tag = atom->tag;
+  adjacency_start.assign(nlocal + 1, 0);
+  for (const Contact &c : contacts) {
+    if (c.a < nlocal) adjacency_start[c.a + 1]++;
+    if (c.b < nlocal) adjacency_start[c.b + 1]++;
+  }
+  for (int i = 0; i < nlocal; i++) adjacency_start[i + 1] += adjacency_start[i];
+  adjacency.assign(adjacency_start[nlocal], 0);
+  std::vector<int> fill(adjacency_start.begin(), adjacency_start.end() - 1);
+  for (int ci = 0; ci < static_cast<int>(contacts.size()); ci++) {
+    const Contact &c = contacts[ci];
+    if (c.a < nlocal) adjacency[fill[c.a]++] = ci + 1;
+    if (c.b < nlocal) adjacency[fill[c.b]++] = -(ci + 1);
+  }
+  auto partner = [&](int entry) {
+    const Contact &c = contacts[std::abs(entry) - 1];
+    return entry > 0 ? tag[c.b] : tag[c.a];
+  };
+  for (int i = 0; i < nlocal; i++)
+    std::sort(adjacency.begin() + adjacency_start[i], adjacency.begin() + adjacency_start[i + 1],
+              [&](int p, int q) { return partner(p) < partner(q); });
+}
+
+// v (or x) of every local grain += its inverse mass times the sum of its contacts'
+// increments (+ as grain a, - as grain b)
+void PairBedloadRestitution::apply_increments(bool velocities)
+{
+  double **target = velocities ? atom->v : atom->x;
+  const int nlocal = atom->nlocal;
+  for (int i = 0; i < nlocal; i++) {
+    const int first = adjacency_start[i], last = adjacency_start[i + 1];
+    if (first == last || frozen(i)) continue;
+    Vec3 sum = Vec3::Zero();
+    for (int e = first; e < last; e++) {
+      const int entry = adjacency[e];
+      const Vec3 &step = contacts[std::abs(entry) - 1].impulse_step;
+      if (entry > 0)
+        sum += step;
+      else
+        sum -= step;
+    }
+    const double inv = inverse_mass(i);
+    for (int k = 0; k < 3; k++) target[i][k] += inv * sum[k];
+  }
+}
+
+/* ----------------------------------------------------------------------
+   projected Jacobi iterations on the contact impulses; returns the number of
+   sweeps; converged false when the cap was reached first
+------------------------------------------------------------------------- */
+
+int PairBedloadRestitution::velocity_iterations(double velocity_tolerance, bool &converged)
+{
+  double **v = atom->v;
+  const int nlocal = atom->nlocal;
+  for (int it = 1; it <= max_iterations; it++) {
+    double residual = 0.0;
+    for (Contact &c : contacts) {
+      const int a = c.a, b = c.b;
+      const Vec3 w(v[a][0] - v[b][0], v[a][1] - v[b][1], v[a][2] - v[b][2]);
+      double miss = 0.0;
+      c.impulse_step = BEDLOAD::contact_impulse_step(c.solve, w, miss);
+      residual = std::max(residual, miss);
+    }
+    double global = residual;
+    MPI_Allreduce(&residual, &global, 1, MPI_DOUBLE, MPI_MAX, world);
+    apply_increments(true);
+    if (wall)
+      for (int i = 0; i < nlocal; i++)
+        if (solve_count[i] > 0.0) wall->hold_on_bed(i);
+    comm_mode = COMM_VEL;
+    BEDLOAD::forward_comm(comm, this);
+    if (global <= velocity_tolerance) return it;
+  }
+  converged = false;
+  return max_iterations;
+}
+
+void PairBedloadRestitution::restore_velocities()
+{
+  double **v = atom->v;
+  for (int i = 0; i < atom->nlocal; i++)
+    if (solve_count[i] > 0.0)
+      for (int k = 0; k < 3; k++) v[i][k] = v_before[3 * i + k];
+  comm_mode = COMM_VEL;
+  BEDLOAD::forward_comm(comm, this);
+}
+
+// kinetic energy (inertial masses) of the mobile grains in the solve, all ranks
+double PairBedloadRestitution::kinetic_energy_in_solve()
+{
+  double **v = atom->v;
+  double local = 0.0;
+  for (int i = 0; i < atom->nlocal; i++)
+    if (solve_count[i] > 0.0 && !frozen(i))
+      local += 0.5 * inertial_mass(i) * (v[i][0] * v[i][0] + v[i][1] * v[i][1] + v[i][2] * v[i][2]);
+  double total = local;
+  MPI_Allreduce(&local, &total, 1, MPI_DOUBLE, MPI_SUM, world);
+  return total;
+}
+
+/* ----------------------------------------------------------------------
+   position projection: pairs with a grain the solve moved that overlap by
+   more than the tolerance are pushed apart (Jacobi, mass splitting, the bed
+   as a projection) without any change of velocity, until none does or the
+   cap; worst: the largest overlap left among them (fraction of r_i + r_j)
+------------------------------------------------------------------------- */
+
+int PairBedloadRestitution::position_iterations(double &worst)
+{
+  double **x = atom->x;
+  const tagint *tag = atom->tag;
+  const int nlocal = atom->nlocal;
+  const int nall = nlocal + atom->nghost;
+  const int inum = list->inum;
+  const int *ilist = list->ilist;
+  const int *numneigh = list->numneigh;
+  int **firstneigh = list->firstneigh;
+
+  contacts.clear();
+  for (int i = 0; i < nall; i++) solve_count[i] = 0.0;
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    const int *jlist = firstneigh[i];
+    const int jnum = numneigh[i];
+    for (int jj = 0; jj < jnum; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      if (changed[i] == 0.0 && changed[j] == 0.0) continue;
+      if (tag[j] == tag[i] || (frozen(i) && frozen(j))) continue;
+      const double reach = atom->radius[i] + atom->radius[j];
+      const double near = reach * (1.0 + kNearGap);
+      const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
+      if (dx * dx + dy * dy + dz * dz >= near * near) continue;
+      Contact c;
+      c.a = tag[i] < tag[j] ? i : j;
+      c.b = tag[i] < tag[j] ? j : i;
+      c.tau = 1.0;
+      c.fast = false;
+      contacts.push_back(c);
+      if (i < nlocal) solve_count[i] += 1.0;
+      if (j < nlocal) solve_count[j] += 1.0;
+    }
+  }
+  comm_mode = COMM_COUNT;
+  BEDLOAD::forward_comm(comm, this);
+  build_adjacency();
+  for (Contact &c : contacts)
+    c.solve.split_mass = BEDLOAD::split_mass(inverse_mass(c.a), static_cast<int>(solve_count[c.a]),
+                                             inverse_mass(c.b), static_cast<int>(solve_count[c.b]));
+
+  const double allowed = 1.0 - overlap_tolerance;
+  const double pushed_to = 1.0 - kPushTarget * overlap_tolerance;
+  for (int it = 0;; it++) {
+    double local_worst = 0.0;
+    for (Contact &c : contacts) {
+      const int a = c.a, b = c.b;
+      const Vec3 r(x[a][0] - x[b][0], x[a][1] - x[b][1], x[a][2] - x[b][2]);
+      const double reach = atom->radius[a] + atom->radius[b];
+      const double distance = r.norm();
+      local_worst = std::max(local_worst, 1.0 - distance / reach);
+      c.impulse_step = Vec3::Zero();
+      if (distance >= reach * allowed) continue;
+      const Vec3 n = distance > 0.0 ? Vec3(r / distance) : Vec3(0.0, 1.0, 0.0);
+      c.impulse_step = (c.solve.split_mass * (reach * pushed_to - distance)) * n;
+    }
+    MPI_Allreduce(&local_worst, &worst, 1, MPI_DOUBLE, MPI_MAX, world);
+    worst = std::max(worst, 0.0);
+    if (worst <= overlap_tolerance * (1.0 + 1e-9) || it == max_iterations) return it;
+    apply_increments(false);
+    for (int i = 0; i < nlocal; i++)
+      if (solve_count[i] > 0.0) {
+        changed[i] = 1.0;
+        if (wall) wall->keep_off_bed(i);
+      }
+    comm_mode = COMM_POS;
+    BEDLOAD::forward_comm(comm, this);
+  }
 }
 
 /* ---------------------------------------------------------------------- */
@@ -501,11 +995,34 @@ int PairBedloadRestitution::pack_forward_comm(int n, int *list_send, double *buf
   }
   double **x = atom->x;
   double **v = atom->v;
+  if (comm_mode == COMM_COUNT) {
+    for (int k = 0; k < n; k++) buf[m++] = solve_count[list_send[k]];
+    return m;
+  }
+  if (comm_mode == COMM_VEL) {
+    for (int k = 0; k < n; k++) {
+      const int j = list_send[k];
+      buf[m++] = v[j][0];
+      buf[m++] = v[j][1];
+      buf[m++] = v[j][2];
+    }
+    return m;
+  }
   double dx = 0.0, dy = 0.0, dz = 0.0;
   if (pbc_flag) {
     dx = pbc[0] * domain->xprd;
     dy = pbc[1] * domain->yprd;
     dz = pbc[2] * domain->zprd;
+  }
+  if (comm_mode == COMM_POS) {
+    for (int k = 0; k < n; k++) {
+      const int j = list_send[k];
+      buf[m++] = x[j][0] + dx;
+      buf[m++] = x[j][1] + dy;
+      buf[m++] = x[j][2] + dz;
+      buf[m++] = changed[j];
+    }
+    return m;
   }
   for (int k = 0; k < n; k++) {
     const int j = list_send[k];
@@ -534,6 +1051,27 @@ void PairBedloadRestitution::unpack_forward_comm(int n, int first, double *buf)
   }
   double **x = atom->x;
   double **v = atom->v;
+  if (comm_mode == COMM_COUNT) {
+    for (int i = first; i < last; i++) solve_count[i] = buf[m++];
+    return;
+  }
+  if (comm_mode == COMM_VEL) {
+    for (int i = first; i < last; i++) {
+      v[i][0] = buf[m++];
+      v[i][1] = buf[m++];
+      v[i][2] = buf[m++];
+    }
+    return;
+  }
+  if (comm_mode == COMM_POS) {
+    for (int i = first; i < last; i++) {
+      x[i][0] = buf[m++];
+      x[i][1] = buf[m++];
+      x[i][2] = buf[m++];
+      changed[i] = buf[m++];
+    }
+    return;
+  }
   for (int i = first; i < last; i++) {
     x[i][0] = buf[m++];
     x[i][1] = buf[m++];

@@ -18,7 +18,10 @@ PairStyle(bedload/restitution,PairBedloadRestitution);
 #include "atom.h"
 #include "pair.h"
 
+#include "bedload_contact.h"
 #include "bedload_kernels.h"
+
+#include <vector>
 
 namespace LAMMPS_NS {
 
@@ -44,13 +47,21 @@ class PairBedloadRestitution : public Pair {
 
   // what one grain does next in a round: collide with a partner at fraction tau of
   // the step, or be pushed apart from an overlapping partner (tau = 2, after all)
-  enum EventKind { EVENT_NONE = 0, EVENT_COLLIDE = 1, EVENT_SEPARATE = 2 };
+  // EVENT_REST: a contact approaching too slowly to rebound (the rest rule), left to the
+  // contact solve
+  enum EventKind { EVENT_NONE = 0, EVENT_COLLIDE = 1, EVENT_SEPARATE = 2, EVENT_REST = 3 };
+  void setup() override;
 
  private:
   double **e_p, **f_p, **cut;
   double *maxrad;    // largest grain radius per type (for the neighbor cutoff)
   int max_rounds;
   double overlap_tolerance;    // overlap left alone, as a fraction of r_i + r_j
+  bool solve_enabled;          // contact solve after the rounds (keyword solve)
+  int max_iterations;          // most iterations of each phase of the contact solve
+  bool rest_auto;              // rest speed from the submerged weight (keyword rest)
+  double rest_speed_set;       // rest speed given by the user (velocity)
+  double gravity;              // from fix bedload/drag's weight (0 without)
 
   // per-atom work arrays (local + ghost): fraction of the step at which the grain's
   // current straight path starts, and its best event of the round
@@ -64,7 +75,38 @@ class PairBedloadRestitution : public Pair {
   double total_collisions;    // since the pair style was defined (this rank's share)
   int frozen_groupbit;        // grains of infinite mass (a bed of frozen grains), 0: none
   bool frozen(int i) const { return (atom->mask[i] & frozen_groupbit) != 0; }
-  int comm_mode;    // COMM_STATE: x, v, path_start, changed; COMM_BEST: best event
+  int comm_mode;    // what forward communication sends (COMM_* in the .cpp)
+
+  // contact solve (see the doc page): the contacts of the step, each grain's contacts in
+  // the order of partner IDs (so the sums do not depend on neighbor or rank order)
+  struct Contact {
+    int a, b;       // atom indices, a the lower atom ID; normal from b to a
+    double tau;     // fraction of the step at which the contact began (1: at the end)
+    bool fast;      // approaching fast enough to rebound: a collision
+    BEDLOAD::SolveContact solve;
+    BEDLOAD::Vec3 impulse_step = BEDLOAD::Vec3::Zero();    // this iteration's increment (impulse or displacement)
+  };
+  std::vector<Contact> contacts;
+  std::vector<int> adjacency_start;    // local grain i: adjacency[start[i] .. start[i+1])
+  std::vector<int> adjacency;          // +(c + 1): grain is a of contact c, -(c + 1): b
+  double *solve_count;                 // contacts per grain (local + ghost, for mass splitting)
+  double *v_before;                    // local grains: velocity before the solve (3 per grain)
+  double *contact_start;               // local grains: earliest tau of their contacts
+  double solve_out[5];    // last step: contacts, velocity and position iterations, worst
+                          // overlap (fraction of r_i + r_j), collisions resolved in the solve
+  double run_missed;      // steps of this run that left an overlap above the tolerance
+  double total_missed, total_unconverged, total_fallbacks;    // since the style was defined
+  bool missed_warned;
+
+  bool contact_solve(double &step_collisions);
+  void build_adjacency();
+  int velocity_iterations(double velocity_tolerance, bool &converged);
+  void restore_velocities();
+  int position_iterations(double &worst_overlap);
+  void apply_increments(bool velocities);
+  double kinetic_energy_in_solve();
+  double rest_speed(int a, int b) const;
+  void warn_missed(bool at_end);
 
   double inertia_rho, inertia_cm;       // added mass from fix bedload/drag (0 without)
   class FixBedloadWall *wall;           // bed constraint for grains squeezed against it
@@ -75,6 +117,7 @@ class PairBedloadRestitution : public Pair {
   void free_work();
   double inertial_mass(int i) const;
   EventKind next_event(int a, int b, double &tau, BEDLOAD::Vec3 &normal) const;
+  double inverse_mass(int i) const { return frozen(i) ? 0.0 : 1.0 / inertial_mass(i); }
   bool better(double tau, double partner, int i) const;
 };
 

@@ -1,0 +1,108 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   BEDLOAD: Lagrangian bed-load sediment transport for LAMMPS.
+
+   Kernels of the contact solve of pair bedload/restitution (doc page,
+   "Enduring contacts"): the rest rule for a grain-grain contact and one
+   projected-Jacobi update of a contact's impulse (non-smooth contact
+   dynamics, Moreau-Jean, with mass splitting). Stateless apart from the
+   contact's own accumulated impulse; no LAMMPS headers, so the C++ unit
+   tests call the same code as the style.
+------------------------------------------------------------------------- */
+
+#ifndef BEDLOAD_CONTACT_H
+#define BEDLOAD_CONTACT_H
+
+#include "bedload_kernels.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace BEDLOAD {
+
+// A rebound slower than this is a resting contact (zero normal restitution, no collision
+// counted): the speed that would lift a grain by 1% of its diameter against its submerged
+// weight, sqrt(2 g' 0.01 d) (the rest rule of fix bedload/wall), or the speed the submerged
+// weight takes away in one step, g' dt, whichever is larger (velocity).
+constexpr double kRestHopFraction = 0.01;
+
+inline double rest_speed(double g_eff, double diameter, double dt)
+{
+  if (!(g_eff > 0.0)) return 0.0;
+  return std::max(std::sqrt(2.0 * g_eff * kRestHopFraction * diameter), g_eff * dt);
+}
+
+// Submerged weight per inertial mass of a grain of mass m and volume V in a fluid of
+// density rho with added-mass coefficient C_M: g' = g (m - rho V) / (m + C_M rho V).
+inline double submerged_gravity(double g, double mass, double volume, double rho, double cm)
+{
+  return g * (mass - rho * volume) / (mass + cm * rho * volume);
+}
+
+// One contact of the solve between grains a and b (normal n from b to a). Velocity targets
+// are the Newton impact law of Eq. 4: an impacting contact leaves with w.n >= -f_p w0.n
+// and tangential relative velocity e_p w0_t (w0 the relative velocity before the solve);
+// a resting one with w.n >= 0 and no tangential impulse (frictionless, as the bed).
+struct SolveContact {
+  Vec3 normal = Vec3(0.0, 1.0, 0.0);
+  Vec3 tangential_target = Vec3::Zero();    // e_p w0_t (impacting contacts)
+  Vec3 tangential_impulse = Vec3::Zero();   // accumulated (mass velocity)
+  double normal_target = 0.0;               // -f_p w0.n, or 0 at rest (velocity)
+  double normal_impulse = 0.0;              // accumulated, >= 0 (mass velocity)
+  double split_mass = 0.0;                  // 1 / (k_a / M_a + k_b / M_b) (mass)
+  bool impacting = false;
+};
+
+// Sets the targets of a contact from the relative velocity w0 before the solve.
+inline void set_contact_targets(SolveContact &c, const Vec3 &w0, double e_p, double f_p,
+                                bool impacting, bool restitution)
+{
+  const double wn = w0.dot(c.normal);
+  c.impacting = impacting && restitution;
+  c.normal_target = c.impacting ? -f_p * wn : 0.0;
+  c.tangential_target = c.impacting ? Vec3(e_p * (w0 - wn * c.normal)) : Vec3::Zero();
+  c.normal_impulse = 0.0;
+  c.tangential_impulse = Vec3::Zero();
+}
+
+// Inverse masses k_a / M_a + k_b / M_b with k the grain's number of contacts (mass
+// splitting: each grain's mass is shared among its contacts, so the simultaneous (Jacobi)
+// updates of all contacts never overshoot and the iteration converges). A frozen grain
+// has inverse mass 0.
+inline double split_mass(double inv_mass_a, int contacts_a, double inv_mass_b, int contacts_b)
+{
+  const double sum = contacts_a * inv_mass_a + contacts_b * inv_mass_b;
+  return sum > 0.0 ? 1.0 / sum : 0.0;
+}
+
+// One projected-Jacobi update from the current relative velocity w = v_a - v_b: the normal
+// impulse moves to meet the target and is projected onto >= 0 (Signorini: contacts only
+// push); the tangential impulse of an impacting contact meets e_p w0_t while the contact
+// pushes, and is withdrawn when it stops pushing. Returns the impulse increment on a (b
+// takes minus it); `residual` is the largest violation of the targets before the update.
+BEDLOAD_ALWAYS_INLINE Vec3 contact_impulse_step(SolveContact &c, const Vec3 &w, double &residual)
+{
+  const double wn = w.dot(c.normal);
+  const double gap = c.normal_target - wn;    // > 0: approaching faster than allowed
+  residual = c.normal_impulse > 0.0 ? std::fabs(gap) : std::max(gap, 0.0);
+  const double updated = std::max(0.0, c.normal_impulse + c.split_mass * gap);
+  Vec3 impulse = (updated - c.normal_impulse) * c.normal;
+  c.normal_impulse = updated;
+  if (c.impacting) {
+    Vec3 change;
+    if (updated > 0.0) {
+      const Vec3 wt = w - wn * c.normal;
+      const Vec3 miss = c.tangential_target - wt;
+      residual = std::max(residual, miss.norm());
+      change = c.split_mass * miss;
+    } else {
+      change = -c.tangential_impulse;
+    }
+    c.tangential_impulse += change;
+    impulse += change;
+  }
+  return impulse;
+}
+
+}    // namespace BEDLOAD
+
+#endif
