@@ -50,7 +50,7 @@ enum { COMM_STATE, COMM_BEST, COMM_COUNT, COMM_VEL, COMM_POS };
 constexpr double kNoEvent = std::numeric_limits<double>::infinity();
 constexpr double kSeparateKey = 2.0;    // push-aparts (keys in [2, 3)) after every collision
 constexpr int kDefaultRounds = 10;
-constexpr int kDefaultIterations = 200;
+constexpr int kDefaultIterations = 1000;
 // pairs closer than (1 + kNearGap)(r_i + r_j) at the end of the rounds enter the solve as
 // resting contacts, so that its impulses cannot drive touching grains into each other
 constexpr double kNearGap = 0.01;
@@ -58,6 +58,9 @@ constexpr double kNearGap = 0.01;
 // simultaneous (Jacobi) pushes of a grain's pairs settle below the tolerance
 constexpr double kPushTarget = 0.5;
 constexpr double kEnergyRoundOff = 1e-12;
+// the velocity solve stops when no target is missed by more than this fraction of the
+// overlap tolerance per step (a miss of w leaves an overlap of w dt)
+constexpr double kVelocityTolerance = 0.01;
 // compute pair outputs (1-based in the doc page)
 enum {
   OUT_COLLISIONS,
@@ -86,7 +89,7 @@ PairBedloadRestitution::PairBedloadRestitution(LAMMPS *lmp) :
     best_partner(nullptr), best_index(nullptr), changed(nullptr), recompute(nullptr), nmax_work(0),
     total_collisions(0.0), frozen_groupbit(0), comm_mode(COMM_STATE), solve_count(nullptr),
     v_before(nullptr), contact_start(nullptr), run_missed(0.0), total_missed(0.0),
-    total_unconverged(0.0), total_fallbacks(0.0), missed_warned(false), inertia_rho(0.0), inertia_cm(0.0), wall(nullptr),
+    total_unconverged(0.0), total_fallbacks(0.0), missed_warned(false), last_impulse_step(-1), inertia_rho(0.0), inertia_cm(0.0), wall(nullptr),
     stats(nullptr)
 {
   BEDLOAD::cite_model(lmp);
@@ -717,7 +720,10 @@ bool PairBedloadRestitution::contact_solve(double &step_collisions)
   for (int i = 0; i < nlocal; i++)
     if (solve_count[i] > 0.0)
       for (int k = 0; k < 3; k++) v_before[3 * i + k] = v[i][k];
-  auto set_targets = [&](bool restitution) {
+  // warm start from the last step's impulses where no atom can have changed rank since
+  const bool warm_ok = neighbor->ago > 0 && last_impulse_step == update->ntimestep - 1;
+  auto set_targets = [&](bool restitution, bool warm) {
+    bool any_warm = false;
     for (Contact &c : contacts) {
       const int a = c.a, b = c.b;
       c.solve.split_mass =
@@ -726,22 +732,41 @@ bool PairBedloadRestitution::contact_solve(double &step_collisions)
       const Vec3 w0(v[a][0] - v[b][0], v[a][1] - v[b][1], v[a][2] - v[b][2]);
       BEDLOAD::set_contact_targets(c.solve, w0, e_p[type[a]][type[b]], f_p[type[a]][type[b]],
                                    c.fast, restitution);
+      c.impulse_step = Vec3::Zero();
+      if (!warm || c.solve.impacting) continue;
+      const auto found = last_impulse.find(pair_key(tag[a], tag[b]));
+      if (found == last_impulse.end()) continue;
+      c.solve.normal_impulse = found->second;
+      c.impulse_step = found->second * c.solve.normal;
+      any_warm = true;
     }
+    if (!any_warm) return;
+    apply_increments(true);
+    comm_mode = COMM_VEL;
+    BEDLOAD::forward_comm(comm, this);
   };
   // converged when no target is missed by more than a tenth of the overlap tolerance per
   // step (velocity)
-  const double velocity_tolerance = 0.1 * overlap_tolerance * reach_all / dt;
+  const double velocity_tolerance = kVelocityTolerance * overlap_tolerance * reach_all / dt;
   const double energy_before = kinetic_energy_in_solve();
-  set_targets(true);
+  const double energy_limit = energy_before * (1.0 + kEnergyRoundOff);
+  set_targets(true, warm_ok);
   bool converged = true;
   int viter = velocity_iterations(velocity_tolerance, converged);
-  if (kinetic_energy_in_solve() > energy_before * (1.0 + kEnergyRoundOff)) {
+  // redo without restitution (from the warm start, then cold: an energy-decreasing sequence)
+  for (int redo = warm_ok ? 0 : 1; redo < 2 && kinetic_energy_in_solve() > energy_limit; redo++) {
     restore_velocities();
-    set_targets(false);
+    set_targets(false, redo == 0);
+    converged = true;
     viter += velocity_iterations(velocity_tolerance, converged);
-    total_fallbacks += 1.0;
+    if (redo == 0 || !warm_ok) total_fallbacks += 1.0;
   }
   if (!converged) total_unconverged += 1.0;
+  last_impulse.clear();
+  for (const Contact &c : contacts)
+    if (!c.solve.impacting && c.solve.normal_impulse > 0.0)
+      last_impulse[pair_key(tag[c.a], tag[c.b])] = c.solve.normal_impulse;
+  last_impulse_step = update->ntimestep;
 
   // collisions resolved in the solve: fast approaches that took an impulse
   double solved = 0.0, contacts_here = 0.0;

@@ -21,6 +21,8 @@ PairStyle(bedload/restitution,PairBedloadRestitution);
 #include "bedload_contact.h"
 #include "bedload_kernels.h"
 
+#include <cstdint>
+#include <unordered_map>
 #include <vector>
 
 namespace LAMMPS_NS {
@@ -87,6 +89,15 @@ class PairBedloadRestitution : public Pair {
     BEDLOAD::Vec3 impulse_step = BEDLOAD::Vec3::Zero();    // this iteration's increment (impulse or displacement)
   };
   std::vector<Contact> contacts;
+  // warm start: the normal impulse of each resting contact at the end of the last solve,
+  // by the pair's atom IDs; emptied whenever the neighbor list is rebuilt (when atoms may
+  // change rank), so that a solve starts from the same values on any number of ranks
+  std::unordered_map<std::uint64_t, double> last_impulse;
+  bigint last_impulse_step;
+  static std::uint64_t pair_key(tagint a, tagint b)
+  {
+    return (static_cast<std::uint64_t>(a) << 32) ^ static_cast<std::uint64_t>(b);
+  }
   std::vector<int> adjacency_start;    // local grain i: adjacency[start[i] .. start[i+1])
   std::vector<int> adjacency;          // +(c + 1): grain is a of contact c, -(c + 1): b
   double *solve_count;                 // contacts per grain (local + ghost, for mass splitting)
