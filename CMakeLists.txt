@@ -90,6 +90,7 @@ if(BEDLOAD_WITH_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   add_executable(test_kernels tests/cpp/test_kernels.cpp tests/cpp/test_bed.cpp
+                            tests/cpp/test_contact.cpp
                             tests/cpp/test_convergence.cpp tests/cpp/test_text.cpp)
   target_include_directories(test_kernels PRIVATE src/USER-BEDLOAD)
   target_compile_options(test_kernels PRIVATE ${BEDLOAD_WARNINGS})

@@ -114,6 +114,9 @@ def table_rows(runs):
             row[f"{mode} u_p"] = s["u_mean"]
             row[f"{mode} q_B"] = s["q_b"] * (1.0 if mode == "multi" else np.nan)
             row[f"{mode} collision rate"] = s["collision_rate"]
+            # the pair's contact solve: steps that left an overlap above its tolerance
+            row[f"{mode} tolerance missed"] = s.get("tolerance_missed", np.nan)
+            row[f"{mode} solve contacts"] = s.get("solve_contacts_mean", np.nan)
             row[f"{mode} simulated s"] = s["stats_time"]
             row[f"{mode} blocks"] = int(s["blocks"])
             row[f"{mode} converged"] = "yes" if s["converged"] else "no"
@@ -169,7 +172,8 @@ def write_report(out, settings, results=None):
     header = ["run", "tau* (label / from u*)", "N single / multi", "L/d multi",
               "hop length/d s / m", "hop height/d s / m", "u_p (cm/s) s / m",
               "collisions per grain and s", "q_B multi (cm^2/s)", "q_B MPM", "q_B Wong-Parker",
-              "simulated s (blocks) s / m", "converged s / m"]
+              "simulated s (blocks) s / m", "converged s / m",
+              "contact solve: contacts per step / steps over tolerance (multi)"]
 
     def pair(row, key, fmt):
         return " / ".join(fmt.format(row[f"{m} {key}"]) if f"{m} {key}" in row else "-"
@@ -186,7 +190,9 @@ def write_report(out, settings, results=None):
             f"{row['q_WP']:.2f}",
             " / ".join(f"{row[f'{m} simulated s']:.1f} ({row[f'{m} blocks']})"
                        for m in plots.MODES if f"{m} blocks" in row),
-            pair(row, "converged", "{}")])
+            pair(row, "converged", "{}"),
+            f"{row.get('multi solve contacts', float('nan')):.2f} / "
+            f"{row.get('multi tolerance missed', float('nan')):.0f}"])
     agreement_body = []
     for row in rows:
         for m in plots.MODES:
@@ -251,4 +257,5 @@ def print_table(results, settings, stream=None):
             f"u_p {s.get('u_mean', np.nan):.1f}/{m.get('u_mean', np.nan):.1f} cm/s "
             f"(single/multi); collisions {m.get('collision_rate', np.nan):.2f} per grain and s; "
             f"q_B {m.get('q_b', np.nan):.2f} vs MPM {c.mpm_rate():.2f}, Wong-Parker "
-            f"{c.wong_parker_rate():.2f} cm^2/s\n")
+            f"{c.wong_parker_rate():.2f} cm^2/s; steps over the overlap tolerance "
+            f"{m.get('tolerance_missed', np.nan):.0f}\n")

@@ -38,31 +38,21 @@ inline double submerged_gravity(double g, double mass, double volume, double rho
   return g * (mass - rho * volume) / (mass + cm * rho * volume);
 }
 
-// One contact of the solve between grains a and b (normal n from b to a). Velocity targets
-// are the Newton impact law of Eq. 4: an impacting contact leaves with w.n >= -f_p w0.n
-// and tangential relative velocity e_p w0_t (w0 the relative velocity before the solve);
-// a resting one with w.n >= 0 and no tangential impulse (frictionless, as the bed).
+// One contact of the solve between grains a and b (normal n from b to a), with w0 the
+// relative velocity before the solve. Normal: the Newton impact law of Eq. 4, an impacting
+// contact leaves with w.n >= -f_p w0.n, a resting one with w.n >= 0; the impulse is
+// iterated. Tangential (impacting contacts only): the impulse that leaves e_p w0_t where
+// the contact is alone, (e_p - 1) w0_t times the split mass, applied once at the start
+// (tangential targets of several contacts of a cluster are in general inconsistent, so
+// they are not iterated); resting contacts are frictionless, as the bed.
 struct SolveContact {
   Vec3 normal = Vec3(0.0, 1.0, 0.0);
-  Vec3 tangential_target = Vec3::Zero();    // e_p w0_t (impacting contacts)
-  Vec3 tangential_impulse = Vec3::Zero();   // accumulated (mass velocity)
-  double normal_target = 0.0;               // -f_p w0.n, or 0 at rest (velocity)
-  double normal_impulse = 0.0;              // accumulated, >= 0 (mass velocity)
-  double split_mass = 0.0;                  // 1 / (k_a / M_a + k_b / M_b) (mass)
+  Vec3 tangential_impulse = Vec3::Zero();    // on grain a (mass velocity)
+  double normal_target = 0.0;                // -f_p w0.n, or 0 at rest (velocity)
+  double normal_impulse = 0.0;               // accumulated, >= 0 (mass velocity)
+  double split_mass = 0.0;                   // 1 / (k_a / M_a + k_b / M_b) (mass)
   bool impacting = false;
 };
-
-// Sets the targets of a contact from the relative velocity w0 before the solve.
-inline void set_contact_targets(SolveContact &c, const Vec3 &w0, double e_p, double f_p,
-                                bool impacting, bool restitution)
-{
-  const double wn = w0.dot(c.normal);
-  c.impacting = impacting && restitution;
-  c.normal_target = c.impacting ? -f_p * wn : 0.0;
-  c.tangential_target = c.impacting ? Vec3(e_p * (w0 - wn * c.normal)) : Vec3::Zero();
-  c.normal_impulse = 0.0;
-  c.tangential_impulse = Vec3::Zero();
-}
 
 // Inverse masses k_a / M_a + k_b / M_b with k the grain's number of contacts (mass
 // splitting: each grain's mass is shared among its contacts, so the simultaneous (Jacobi)
@@ -74,32 +64,29 @@ inline double split_mass(double inv_mass_a, int contacts_a, double inv_mass_b, i
   return sum > 0.0 ? 1.0 / sum : 0.0;
 }
 
+// Sets the targets and the tangential impulse of a contact (split_mass set first).
+inline void set_contact_targets(SolveContact &c, const Vec3 &w0, double e_p, double f_p,
+                                bool impacting, bool restitution)
+{
+  const double wn = w0.dot(c.normal);
+  c.impacting = impacting && restitution;
+  c.normal_target = c.impacting ? -f_p * wn : 0.0;
+  c.tangential_impulse = c.impacting ? Vec3((c.split_mass * (e_p - 1.0)) * (w0 - wn * c.normal))
+                                     : Vec3::Zero();
+  c.normal_impulse = 0.0;
+}
+
 // One projected-Jacobi update from the current relative velocity w = v_a - v_b: the normal
 // impulse moves to meet the target and is projected onto >= 0 (Signorini: contacts only
-// push); the tangential impulse of an impacting contact meets e_p w0_t while the contact
-// pushes, and is withdrawn when it stops pushing. Returns the impulse increment on a (b
-// takes minus it); `residual` is the largest violation of the targets before the update.
+// push). Returns the impulse increment on a (b takes minus it); `residual` is the target's
+// miss before the update (velocity).
 BEDLOAD_ALWAYS_INLINE Vec3 contact_impulse_step(SolveContact &c, const Vec3 &w, double &residual)
 {
-  const double wn = w.dot(c.normal);
-  const double gap = c.normal_target - wn;    // > 0: approaching faster than allowed
+  const double gap = c.normal_target - w.dot(c.normal);    // > 0: approaching too fast
   residual = c.normal_impulse > 0.0 ? std::fabs(gap) : std::max(gap, 0.0);
   const double updated = std::max(0.0, c.normal_impulse + c.split_mass * gap);
-  Vec3 impulse = (updated - c.normal_impulse) * c.normal;
+  const Vec3 impulse = (updated - c.normal_impulse) * c.normal;
   c.normal_impulse = updated;
-  if (c.impacting) {
-    Vec3 change;
-    if (updated > 0.0) {
-      const Vec3 wt = w - wn * c.normal;
-      const Vec3 miss = c.tangential_target - wt;
-      residual = std::max(residual, miss.norm());
-      change = c.split_mass * miss;
-    } else {
-      change = -c.tangential_impulse;
-    }
-    c.tangential_impulse += change;
-    impulse += change;
-  }
   return impulse;
 }
 

@@ -83,13 +83,14 @@ enum {
 /* ---------------------------------------------------------------------- */
 
 PairBedloadRestitution::PairBedloadRestitution(LAMMPS *lmp) :
-    Pair(lmp), e_p(nullptr), f_p(nullptr), cut(nullptr), maxrad(nullptr), max_rounds(kDefaultRounds),
-    overlap_tolerance(0.01), solve_enabled(true), max_iterations(kDefaultIterations),
-    rest_auto(true), rest_speed_set(0.0), gravity(0.0), path_start(nullptr), best_tau(nullptr),
-    best_partner(nullptr), best_index(nullptr), changed(nullptr), recompute(nullptr), nmax_work(0),
-    total_collisions(0.0), frozen_groupbit(0), comm_mode(COMM_STATE), solve_count(nullptr),
-    v_before(nullptr), contact_start(nullptr), run_missed(0.0), total_missed(0.0),
-    total_unconverged(0.0), total_fallbacks(0.0), missed_warned(false), last_impulse_step(-1), inertia_rho(0.0), inertia_cm(0.0), wall(nullptr),
+    Pair(lmp), e_p(nullptr), f_p(nullptr), cut(nullptr), maxrad(nullptr),
+    max_rounds(kDefaultRounds), overlap_tolerance(0.01), solve_enabled(true),
+    max_iterations(kDefaultIterations), rest_auto(true), rest_speed_set(0.0), gravity(0.0),
+    path_start(nullptr), best_tau(nullptr), best_partner(nullptr), best_index(nullptr),
+    changed(nullptr), recompute(nullptr), nmax_work(0), total_collisions(0.0), frozen_groupbit(0),
+    comm_mode(COMM_STATE), last_impulse_step(-1), solve_count(nullptr), v_before(nullptr),
+    contact_start(nullptr), run_missed(0.0), total_missed(0.0), total_unconverged(0.0),
+    total_fallbacks(0.0), missed_warned(false), inertia_rho(0.0), inertia_cm(0.0), wall(nullptr),
     stats(nullptr)
 {
   BEDLOAD::cite_model(lmp);
@@ -356,9 +357,8 @@ double PairBedloadRestitution::rest_speed(int a, int b) const
   for (const int i : {a, b}) {
     if (frozen(i)) continue;
     const double d = 2.0 * atom->radius[i];
-    const double g_eff = BEDLOAD::submerged_gravity(gravity, atom->rmass[i],
-                                                    BEDLOAD::sphere_volume(d), inertia_rho,
-                                                    inertia_cm);
+    const double g_eff = BEDLOAD::submerged_gravity(
+        gravity, atom->rmass[i], BEDLOAD::sphere_volume(d), inertia_rho, inertia_cm);
     speed = std::max(speed, BEDLOAD::rest_speed(g_eff, d, update->dt));
   }
   return speed;
@@ -723,24 +723,26 @@ bool PairBedloadRestitution::contact_solve(double &step_collisions)
   // warm start from the last step's impulses where no atom can have changed rank since
   const bool warm_ok = neighbor->ago > 0 && last_impulse_step == update->ntimestep - 1;
   auto set_targets = [&](bool restitution, bool warm) {
-    bool any_warm = false;
+    bool any_start = false;
     for (Contact &c : contacts) {
       const int a = c.a, b = c.b;
-      c.solve.split_mass =
-          BEDLOAD::split_mass(inverse_mass(a), static_cast<int>(solve_count[a]), inverse_mass(b),
-                              static_cast<int>(solve_count[b]));
+      c.solve.split_mass = BEDLOAD::split_mass(inverse_mass(a), static_cast<int>(solve_count[a]),
+                                               inverse_mass(b), static_cast<int>(solve_count[b]));
       const Vec3 w0(v[a][0] - v[b][0], v[a][1] - v[b][1], v[a][2] - v[b][2]);
       BEDLOAD::set_contact_targets(c.solve, w0, e_p[type[a]][type[b]], f_p[type[a]][type[b]],
                                    c.fast, restitution);
-      c.impulse_step = Vec3::Zero();
+      // the start: the tangential impulse of an impacting contact, the last step's normal
+      // impulse of a resting one
+      c.impulse_step = c.solve.tangential_impulse;
+      if (c.solve.impacting) any_start = true;
       if (!warm || c.solve.impacting) continue;
       const auto found = last_impulse.find(pair_key(tag[a], tag[b]));
       if (found == last_impulse.end()) continue;
       c.solve.normal_impulse = found->second;
-      c.impulse_step = found->second * c.solve.normal;
-      any_warm = true;
+      c.impulse_step += found->second * c.solve.normal;
+      any_start = true;
     }
-    if (!any_warm) return;
+    if (!any_start) return;
     apply_increments(true);
     comm_mode = COMM_VEL;
     BEDLOAD::forward_comm(comm, this);
@@ -845,7 +847,9 @@ void PairBedloadRestitution::build_adjacency()
   };
   for (int i = 0; i < nlocal; i++)
     std::sort(adjacency.begin() + adjacency_start[i], adjacency.begin() + adjacency_start[i + 1],
-              [&](int p, int q) { return partner(p) < partner(q); });
+              [&](int p, int q) {
+                return partner(p) < partner(q);
+              });
 }
 
 // v (or x) of every local grain += its inverse mass times the sum of its contacts'
@@ -935,6 +939,40 @@ double PairBedloadRestitution::kinetic_energy_in_solve()
 
 int PairBedloadRestitution::position_iterations(double &worst)
 {
+  const int nlocal = atom->nlocal;
+  int iterations = 0;
+  // the pushes move grains towards pairs that were not close when the candidates were
+  // chosen: after each pass the candidates are chosen again, until a pass starts with no
+  // overlap above the tolerance among all pairs with a moved grain, or the cap
+  for (;;) {
+    const double allowed_overlap = position_candidates();
+    double start_worst = 0.0;
+    MPI_Allreduce(&allowed_overlap, &start_worst, 1, MPI_DOUBLE, MPI_MAX, world);
+    worst = std::max(start_worst, 0.0);
+    if (worst <= overlap_tolerance * (1.0 + 1e-9) || iterations >= max_iterations)
+      return iterations;
+    for (;;) {
+      apply_increments(false);
+      for (int i = 0; i < nlocal; i++)
+        if (solve_count[i] > 0.0) {
+          changed[i] = 1.0;
+          if (wall) wall->keep_off_bed(i);
+        }
+      comm_mode = COMM_POS;
+      BEDLOAD::forward_comm(comm, this);
+      iterations++;
+      const double local_worst = position_pushes();
+      MPI_Allreduce(&local_worst, &worst, 1, MPI_DOUBLE, MPI_MAX, world);
+      if (worst <= overlap_tolerance * (1.0 + 1e-9) || iterations >= max_iterations) break;
+    }
+  }
+}
+
+// candidates of the position projection: pairs with a moved grain closer than
+// (1 + kNearGap)(r_i + r_j); returns this rank's worst overlap among them (and sets the
+// pushes that would remove it)
+double PairBedloadRestitution::position_candidates()
+{
   double **x = atom->x;
   const tagint *tag = atom->tag;
   const int nlocal = atom->nlocal;
@@ -974,34 +1012,29 @@ int PairBedloadRestitution::position_iterations(double &worst)
   for (Contact &c : contacts)
     c.solve.split_mass = BEDLOAD::split_mass(inverse_mass(c.a), static_cast<int>(solve_count[c.a]),
                                              inverse_mass(c.b), static_cast<int>(solve_count[c.b]));
+  return position_pushes();
+}
 
+// each candidate's push (Jacobi, mass splitting) from the current positions; returns this
+// rank's worst overlap among them (fraction of r_i + r_j)
+double PairBedloadRestitution::position_pushes()
+{
+  double **x = atom->x;
   const double allowed = 1.0 - overlap_tolerance;
   const double pushed_to = 1.0 - kPushTarget * overlap_tolerance;
-  for (int it = 0;; it++) {
-    double local_worst = 0.0;
-    for (Contact &c : contacts) {
-      const int a = c.a, b = c.b;
-      const Vec3 r(x[a][0] - x[b][0], x[a][1] - x[b][1], x[a][2] - x[b][2]);
-      const double reach = atom->radius[a] + atom->radius[b];
-      const double distance = r.norm();
-      local_worst = std::max(local_worst, 1.0 - distance / reach);
-      c.impulse_step = Vec3::Zero();
-      if (distance >= reach * allowed) continue;
-      const Vec3 n = distance > 0.0 ? Vec3(r / distance) : Vec3(0.0, 1.0, 0.0);
-      c.impulse_step = (c.solve.split_mass * (reach * pushed_to - distance)) * n;
-    }
-    MPI_Allreduce(&local_worst, &worst, 1, MPI_DOUBLE, MPI_MAX, world);
-    worst = std::max(worst, 0.0);
-    if (worst <= overlap_tolerance * (1.0 + 1e-9) || it == max_iterations) return it;
-    apply_increments(false);
-    for (int i = 0; i < nlocal; i++)
-      if (solve_count[i] > 0.0) {
-        changed[i] = 1.0;
-        if (wall) wall->keep_off_bed(i);
-      }
-    comm_mode = COMM_POS;
-    BEDLOAD::forward_comm(comm, this);
+  double local_worst = 0.0;
+  for (Contact &c : contacts) {
+    const int a = c.a, b = c.b;
+    const Vec3 r(x[a][0] - x[b][0], x[a][1] - x[b][1], x[a][2] - x[b][2]);
+    const double reach = atom->radius[a] + atom->radius[b];
+    const double distance = r.norm();
+    local_worst = std::max(local_worst, 1.0 - distance / reach);
+    c.impulse_step = Vec3::Zero();
+    if (distance >= reach * allowed) continue;
+    const Vec3 n = distance > 0.0 ? Vec3(r / distance) : Vec3(0.0, 1.0, 0.0);
+    c.impulse_step = (c.solve.split_mass * (reach * pushed_to - distance)) * n;
   }
+  return local_worst;
 }
 
 /* ---------------------------------------------------------------------- */

@@ -82,11 +82,12 @@ class PairBedloadRestitution : public Pair {
   // contact solve (see the doc page): the contacts of the step, each grain's contacts in
   // the order of partner IDs (so the sums do not depend on neighbor or rank order)
   struct Contact {
-    int a, b;       // atom indices, a the lower atom ID; normal from b to a
-    double tau;     // fraction of the step at which the contact began (1: at the end)
-    bool fast;      // approaching fast enough to rebound: a collision
+    int a, b;      // atom indices, a the lower atom ID; normal from b to a
+    double tau;    // fraction of the step at which the contact began (1: at the end)
+    bool fast;     // approaching fast enough to rebound: a collision
     BEDLOAD::SolveContact solve;
-    BEDLOAD::Vec3 impulse_step = BEDLOAD::Vec3::Zero();    // this iteration's increment (impulse or displacement)
+    BEDLOAD::Vec3 impulse_step =
+        BEDLOAD::Vec3::Zero();    // this iteration's increment (impulse or displacement)
   };
   std::vector<Contact> contacts;
   // warm start: the normal impulse of each resting contact at the end of the last solve,
@@ -114,6 +115,8 @@ class PairBedloadRestitution : public Pair {
   int velocity_iterations(double velocity_tolerance, bool &converged);
   void restore_velocities();
   int position_iterations(double &worst_overlap);
+  double position_candidates();
+  double position_pushes();
   void apply_increments(bool velocities);
   double kinetic_energy_in_solve();
   double rest_speed(int a, int b) const;
