@@ -742,7 +742,10 @@ bool PairBedloadRestitution::contact_solve(double &step_collisions)
       c.impulse_step += found->second * c.solve.normal;
       any_start = true;
     }
-    if (!any_start) return;
+    // forward communication is collective: every rank takes part when any rank starts
+    int start_local = any_start ? 1 : 0, start_any = 0;
+    MPI_Allreduce(&start_local, &start_any, 1, MPI_INT, MPI_MAX, world);
+    if (start_any == 0) return;
     apply_increments(true);
     comm_mode = COMM_VEL;
     BEDLOAD::forward_comm(comm, this);

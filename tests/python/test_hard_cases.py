@@ -8,10 +8,10 @@ lmp_bedload and asserts, from its outputs (tests/python/hard_cases.py):
 - no NaN or infinity in the summary or any dump frame, the grain count conserved;
 - no grain inside a bed grain: centre at least d (1 - 1e-6) from every bed grain centre;
 - grain overlaps at the end of every dumped step at most the pair style's tolerance (1% of
-  d) plus 1e-6, in cases run with enough collision rounds that no step uses them all
-  (asserted: rounds_saturated = 0);
+  d) plus 1e-6, with the pair's default settings (10 binary rounds, then the contact
+  solve), and no step counted by the pair as over the tolerance (tolerance_missed = 0);
 - kinetic energy never gained in a bed contact or a grain-grain collision (relative 1e-12);
-- work per step bounded: rounds per step at most the cap (counted), bed contacts of one
+- work per step bounded: rounds per step at most the default cap of 10, bed contacts of one
   grain per step at most maxcontacts (10);
 - the statistics finite and normalised: p(y) and every wall PDF integrate to 1 within 1%.
 """
@@ -31,10 +31,6 @@ D = hard_cases.D
 OVERLAP_TOLERANCE = 0.01      # pair bedload/restitution's default tolerance
 ROUND_OFF = 1e-6              # of d, for positions printed with 10 digits
 ENERGY_ROUND_OFF = 1e-12
-# collision rounds for the contact-heavy cases: at the default 100, 0.1-0.8% of the steps
-# of the touching pile, the resting grains and the long run use them all (chains of
-# touching grains resolve one contact per round), at 1000 none does
-ROUNDS = 1000
 USTAR_TAU1 = math.sqrt(1.0 * 1.6 * 980 * 0.5)     # 28.0 cm/s: tau* = 1.0
 USTAR_TAU15 = math.sqrt(1.5 * 1.6 * 980 * 0.5)    # 34.3 cm/s: tau* = 1.5
 
@@ -49,14 +45,14 @@ def run_case(folder, grains, **variables):
     return hard_cases.invariants(folder, grains)
 
 
-def assert_stable(found, overlap=OVERLAP_TOLERANCE, rounds_cap=100):
+def assert_stable(found, overlap=OVERLAP_TOLERANCE, rounds_cap=10):
     s = found["summary"]
     assert found["summary_finite"] and found["dump_finite"]
     assert found["counts"] == [found["grains"]] and s["grains"] == found["grains"]
     assert found["bed_gap_min"] >= -ROUND_OFF, found["bed_gap_min"]
-    # the overlap bound holds where no step ran out of collision rounds: each case runs
-    # with enough of them (a step that runs out leaves what is left, by design)
-    assert s["rounds_saturated"] == 0, s["rounds_saturated"]
+    # default settings: what the binary rounds leave goes to the contact solve, and no step
+    # leaves an overlap above the tolerance (the solve's own count, and every dumped frame)
+    assert s["tolerance_missed"] == 0, s["tolerance_missed"]
     assert found["overlap_max"] <= overlap + ROUND_OFF, found["overlap_max"]
     assert found["bed_energy_gain_max"] <= ENERGY_ROUND_OFF
     if "collisions" in found:
@@ -71,17 +67,17 @@ def assert_stable(found, overlap=OVERLAP_TOLERANCE, rounds_cap=100):
 @pytest.mark.parametrize("dt_factor", [1, 4, 8])
 def test_sheet_flow_tau_1_up_to_8x_the_eq7_step(tmp_path, dt_factor):
     # 400 grains in 100 d: far denser than the MPM rate's control volume; created at random,
-    # overlapping each other; rounds 1000 (dense sheet flow at 8x needs more than 100)
-    found = run_case(tmp_path, 400, bl_run=5, ustar=USTAR_TAU1, dt_factor=dt_factor, rounds=1000)
+    # overlapping each other; default collision settings (binary rounds, then the contact solve)
+    found = run_case(tmp_path, 400, bl_run=5, ustar=USTAR_TAU1, dt_factor=dt_factor)
     assert found["summary"]["taustar"] == pytest.approx(1.0, rel=1e-3)
     assert found["collisions"] > 10000
-    assert_stable(found, rounds_cap=1000)
+    assert_stable(found)
 
 
 def test_sheet_flow_tau_1_5_at_8x_the_eq7_step(tmp_path):
-    found = run_case(tmp_path, 300, bl_run=5, ustar=USTAR_TAU15, dt_factor=8, rounds=10000)
+    found = run_case(tmp_path, 300, bl_run=5, ustar=USTAR_TAU15, dt_factor=8)
     assert found["summary"]["taustar"] == pytest.approx(1.5, rel=1e-3)
-    assert_stable(found, rounds_cap=10000)
+    assert_stable(found)
 
 
 def write_data(path, run, positions, length):
@@ -100,13 +96,13 @@ def test_cluster_of_touching_grains_on_the_bed(tmp_path):
             positions.append((k * D + layer * D / 2 + 10.0, pocket * (layer + 1)))
     data = tmp_path / "pile.data"
     write_data(data, 1, positions, 50.0)
-    found = run_case(tmp_path, len(positions), bl_run=1, init=data, length=100, rounds=ROUNDS)
+    found = run_case(tmp_path, len(positions), bl_run=1, init=data, length=100)
     assert_stable(found)
 
 
 def test_grains_at_rest_stay_on_the_bed(tmp_path):
     # u* = 4 cm/s (tau* = 0.02, below the threshold of motion): grains settle and rest
-    found = run_case(tmp_path, 100, bl_run=1, ustar=4.0, length=200, rounds=ROUNDS)
+    found = run_case(tmp_path, 100, bl_run=1, ustar=4.0, length=200)
     assert_stable(found)
     s = found["summary"]
     assert s["resting"] >= 0.8 * 100
@@ -118,7 +114,9 @@ def test_grains_at_rest_stay_on_the_bed(tmp_path):
     resting = last["f_bed[1]"] == 2
     gap = hard_cases.nearest_bed_distance(last["x"][resting], last["y"][resting]) / D - 1
     assert np.all(gap >= -ROUND_OFF) and np.all(gap < 1e-3), gap
-    assert np.all(np.abs(last["vy"][resting]) < np.abs(last["vx"][resting]) + 1e-9)
+    # sliding along the bed: vertical speed below the horizontal one, up to what one step of
+    # the weight gives (resting neighbours push each other through the contact solve)
+    assert np.all(np.abs(last["vy"][resting]) < np.abs(last["vx"][resting]) + 980 * s["dt"])
 
 
 def test_grains_created_overlapping_each_other_and_the_bed(tmp_path):
@@ -148,9 +146,9 @@ def test_stiff_drag_response_time_a_hundredth_of_the_step(tmp_path):
 
 
 def test_grains_faster_than_one_diameter_per_step(tmp_path):
-    # rounds 3000: at 100 (the default) 1-2% of the steps run out of rounds here, at 1000
-    # still 0.2% (grains pressed together against the bed collide again and again)
-    found = run_case(tmp_path, 300, bl_run=5, dt_factor=8, rounds=3000)
+    # grains pressed together against the bed collide again and again: before the contact
+    # solve this case needed 3000 rounds (at 100, 1-2% of the steps ran out of them)
+    found = run_case(tmp_path, 300, bl_run=5, dt_factor=8)
     s = found["summary"]
     frames = list(DumpFile(tmp_path / "grains.dump.gz"))
     fastest = max(float(np.hypot(f["vx"], f["vy"]).max()) for f in frames)
@@ -159,7 +157,7 @@ def test_grains_faster_than_one_diameter_per_step(tmp_path):
 
 
 def test_long_run_over_a_million_particle_steps(tmp_path):
-    found = run_case(tmp_path, 200, bl_run=3, blocks=4, block=1.0, spinup=1.0, rounds=ROUNDS,
+    found = run_case(tmp_path, 200, bl_run=3, blocks=4, block=1.0, spinup=1.0,
                      dump_time=0.1)
     s = found["summary"]
     particle_steps = s["grains"] * (s["steps"] + s["steps"] / 4)   # with the spin-up block
