@@ -25,10 +25,16 @@ namespace BEDLOAD {
 // weight takes away in one step, g' dt, whichever is larger (velocity).
 constexpr double kRestHopFraction = 0.01;
 
+// The bed's rest rule alone (fix bedload/wall): sqrt(2 g' 0.01 d), 0 without weight.
+inline double hop_rest_speed(double g_eff, double diameter)
+{
+  return g_eff > 0.0 ? std::sqrt(2.0 * g_eff * kRestHopFraction * diameter) : 0.0;
+}
+
 inline double rest_speed(double g_eff, double diameter, double dt)
 {
   if (!(g_eff > 0.0)) return 0.0;
-  return std::max(std::sqrt(2.0 * g_eff * kRestHopFraction * diameter), g_eff * dt);
+  return std::max(hop_rest_speed(g_eff, diameter), g_eff * dt);
 }
 
 // Submerged weight per inertial mass of a grain of mass m and volume V in a fluid of

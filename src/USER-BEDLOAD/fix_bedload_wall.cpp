@@ -8,6 +8,7 @@
 
 #include "atom.h"
 #include "bedload_common.h"
+#include "bedload_contact.h"
 #include "bedload_text.h"
 #include "comm.h"
 #include "domain.h"
@@ -28,7 +29,6 @@ using BEDLOAD::Vec3;
 namespace {
 constexpr int kEventFields = 13;    // kind, step, time, id, then 9 values (see doc)
 constexpr double kRadToDeg = 180.0 / BEDLOAD::kPi;
-constexpr double kRestHopFraction = 0.01;    // rest: a rebound that would rise < 1% of d
 }    // namespace
 
 /* ---------------------------------------------------------------------- */
@@ -554,11 +554,9 @@ double FixBedloadWall::rest_threshold(int i) const
 {
   if (!rest_auto) return rest_speed;
   const double d = 2.0 * atom->radius[i];
-  const double volume = BEDLOAD::sphere_volume(d);
-  const double m = atom->rmass[i];
-  const double g_eff =
-      gravity * (m - rho_fluid * volume) / (m + added_mass_coeff * rho_fluid * volume);
-  return g_eff > 0.0 ? std::sqrt(2.0 * g_eff * kRestHopFraction * d) : 0.0;
+  const double g_eff = BEDLOAD::submerged_gravity(
+      gravity, atom->rmass[i], BEDLOAD::sphere_volume(d), rho_fluid, added_mass_coeff);
+  return BEDLOAD::hop_rest_speed(g_eff, d);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -699,10 +697,17 @@ template <class BED> void FixBedloadWall::hold_resting(const BED &bed)
 bool FixBedloadWall::keep_off_bed(int i)
 {
   if (!(atom->mask[i] & groupbit)) return false;
-  return bed_style == BED_FLAT ? keep_off(bed_plane, i) : keep_off(bed_row, i);
+  return bed_style == BED_FLAT ? keep_off(bed_plane, i, true) : keep_off(bed_row, i, true);
 }
 
-template <class BED> bool FixBedloadWall::keep_off(const BED &bed, int i)
+bool FixBedloadWall::hold_on_bed(int i)
+{
+  if (!(atom->mask[i] & groupbit)) return false;
+  return bed_style == BED_FLAT ? keep_off(bed_plane, i, false) : keep_off(bed_row, i, false);
+}
+
+// a grain touching the bed keeps no velocity into it and, with move, is put on its surface
+template <class BED> bool FixBedloadWall::keep_off(const BED &bed, int i, bool move)
 {
   double **x = atom->x;
   double **v = atom->v;
@@ -712,31 +717,12 @@ template <class BED> bool FixBedloadWall::keep_off(const BED &bed, int i)
   if (touch.count == 0) return false;
   const Vec3 velocity(v[i][0], v[i][1], v[i][2]);
   const Vec3 held = BEDLOAD::without_inward_velocity(velocity, touch);
-  if (touch.position == position && held == velocity) return false;
+  const bool moved = move && touch.position != position;
+  if (!moved && held == velocity) return false;
   for (int k = 0; k < 3; k++) {
-    x[i][k] = touch.position[k];
+    if (move) x[i][k] = touch.position[k];
     v[i][k] = held[k];
   }
-  return true;
-}
-
-bool FixBedloadWall::hold_on_bed(int i)
-{
-  if (!(atom->mask[i] & groupbit)) return false;
-  return bed_style == BED_FLAT ? hold_on(bed_plane, i) : hold_on(bed_row, i);
-}
-
-template <class BED> bool FixBedloadWall::hold_on(const BED &bed, int i)
-{
-  double **x = atom->x;
-  double **v = atom->v;
-  if (x[i][1] > bed.clear_height(atom->radius[i])) return false;    // touches no bed grain
-  const BEDLOAD::BedTouch touch = bed.settle(Vec3(x[i][0], x[i][1], x[i][2]), atom->radius[i]);
-  if (touch.count == 0) return false;
-  const Vec3 velocity(v[i][0], v[i][1], v[i][2]);
-  const Vec3 held = BEDLOAD::without_inward_velocity(velocity, touch);
-  if (held == velocity) return false;
-  for (int k = 0; k < 3; k++) v[i][k] = held[k];
   return true;
 }
 

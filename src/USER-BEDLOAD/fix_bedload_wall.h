@@ -139,8 +139,7 @@ class FixBedloadWall : public FixBedloadPerAtom {
   void save_start_of_step();
   template <class BED> void resolve_contacts(const BED &bed);
   template <class BED> void hold_resting(const BED &bed);
-  template <class BED> bool keep_off(const BED &bed, int i);
-  template <class BED> bool hold_on(const BED &bed, int i);
+  template <class BED> bool keep_off(const BED &bed, int i, bool move);
   double rest_threshold(int i) const;
   void record_contact(int i, double time, const BEDLOAD::Vec3 &at, const BEDLOAD::Vec3 &normal,
                       const BEDLOAD::Vec3 &v_in, const BEDLOAD::Vec3 &v_out);

@@ -142,18 +142,20 @@ void PairBedloadRestitution::allocate()
 void PairBedloadRestitution::settings(int narg, char **arg)
 {
   int iarg = 0;
+  auto need_value = [&](const char *keyword, const char *what) {
+    if (iarg + 1 >= narg)
+      error->all(FLERR, "pair bedload/restitution: keyword '{}' needs {}", keyword, what);
+  };
   while (iarg < narg) {
     if (strcmp(arg[iarg], "rounds") == 0) {
-      if (iarg + 1 >= narg)
-        error->all(FLERR, "pair bedload/restitution: keyword 'rounds' needs a value");
+      need_value("rounds", "a value");
       max_rounds = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
       if (max_rounds < 1)
         error->all(FLERR, "pair bedload/restitution: keyword 'rounds' needs N >= 1, got {}",
                    max_rounds);
       iarg += 2;
     } else if (strcmp(arg[iarg], "tolerance") == 0) {
-      if (iarg + 1 >= narg)
-        error->all(FLERR, "pair bedload/restitution: keyword 'tolerance' needs a value");
+      need_value("tolerance", "a value");
       overlap_tolerance = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
       if (overlap_tolerance < 0.0 || overlap_tolerance >= 0.5)
         error->all(FLERR,
@@ -162,8 +164,7 @@ void PairBedloadRestitution::settings(int narg, char **arg)
                    overlap_tolerance);
       iarg += 2;
     } else if (strcmp(arg[iarg], "frozen") == 0) {
-      if (iarg + 1 >= narg)
-        error->all(FLERR, "pair bedload/restitution: keyword 'frozen' needs a group ID");
+      need_value("frozen", "a group ID");
       const int igroup = group->find(arg[iarg + 1]);
       if (igroup < 0)
         error->all(FLERR, "pair bedload/restitution: group '{}' for keyword 'frozen' not found",
@@ -171,8 +172,7 @@ void PairBedloadRestitution::settings(int narg, char **arg)
       frozen_groupbit = group->bitmask[igroup];
       iarg += 2;
     } else if (strcmp(arg[iarg], "solve") == 0) {
-      if (iarg + 1 >= narg)
-        error->all(FLERR, "pair bedload/restitution: keyword 'solve' needs yes or no");
+      need_value("solve", "yes or no");
       const std::string value = arg[iarg + 1];
       if (value == "yes" || value == "on")
         solve_enabled = true;
@@ -183,8 +183,7 @@ void PairBedloadRestitution::settings(int narg, char **arg)
                    value);
       iarg += 2;
     } else if (strcmp(arg[iarg], "iterations") == 0) {
-      if (iarg + 1 >= narg)
-        error->all(FLERR, "pair bedload/restitution: keyword 'iterations' needs a value");
+      need_value("iterations", "a value");
       max_iterations = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
       if (max_iterations < 1 || max_iterations > 1000000)
         error->all(FLERR,
@@ -192,8 +191,7 @@ void PairBedloadRestitution::settings(int narg, char **arg)
                    arg[iarg + 1]);
       iarg += 2;
     } else if (strcmp(arg[iarg], "rest") == 0) {
-      if (iarg + 1 >= narg)
-        error->all(FLERR, "pair bedload/restitution: keyword 'rest' needs auto or a speed");
+      need_value("rest", "auto or a speed");
       if (strcmp(arg[iarg + 1], "auto") == 0) {
         rest_auto = true;
       } else {

@@ -38,6 +38,22 @@ def positions_velocities(lmp):
             sorted_by_id(lmp, lmp.numpy.extract_atom("v")))
 
 
+def thermo_table(out):
+    """(column names, rows) of the thermo output blocks in a LAMMPS screen output (the
+    lines between a "Step ..." header and "Loop time"; warnings skipped)."""
+    rows, header, on = [], None, False
+    for line in out.splitlines():
+        words = line.split()
+        if words[:1] == ["Step"]:
+            header, on = words, True
+            continue
+        if on and line.startswith("Loop"):
+            on = False
+        if on and words and not line.startswith("WARNING"):
+            rows.append([float(v) for v in words])
+    return header, np.array(rows)
+
+
 def expect_lammps_error(which, script, fragment):
     """Run `script` with runner `which`; it must stop with an ERROR line holding `fragment`."""
     proc = runner.run(which, script, check=False, timeout=60)

@@ -14,7 +14,7 @@ from scipy.spatial import cKDTree
 import bedload
 from bedload import runner
 from bedload.dump import read_frames
-from conftest import REPO, sorted_by_id
+from conftest import REPO, sorted_by_id, thermo_table
 
 D = 0.5
 TOLERANCE = 0.01          # the pair's default overlap tolerance, fraction of d
@@ -40,20 +40,6 @@ def worst_overlap(x, box, periodic):
     return float(np.max(1 - np.linalg.norm(delta, axis=1) / D))
 
 
-def thermo(out, first="Step"):
-    rows, header, on = [], None, False
-    for line in out.splitlines():
-        words = line.split()
-        if words[:1] == [first]:
-            header, on = words, True
-            continue
-        if on and line.startswith("Loop"):
-            on = False
-        if on and words and not line.startswith("WARNING"):
-            rows.append([float(v) for v in words])
-    return header, np.array(rows)
-
-
 def test_3d_landing_comes_to_rest_within_the_tolerance(tmp_path):
     # examples/contacts/in.landing3d: 10 x 10 x 20 grains (spacing 1.1 d) released in still
     # water over the flat bed, 1.5 s at the Eq. 7 step of run 3, default pair settings
@@ -61,7 +47,7 @@ def test_3d_landing_comes_to_rest_within_the_tolerance(tmp_path):
     out = runner.run("lmp_bedload", script, variables={
         "bl_potentials": REPO / "potentials", "out": tmp_path, "t_end": 1.5},
         extra_args=("-log", str(tmp_path / "log.lammps"))).stdout
-    header, rows = thermo(out)
+    header, rows = thermo_table(out)
     col = {name: k for k, name in enumerate(header)}
     ke = rows[:, col["c_ke"]]
     # no step over the tolerance (the pair's count), no energy redo needed beyond a few
@@ -207,7 +193,7 @@ def run_cluster3d(tmp_path, name, nprocs=1, sort="1000 0.0"):
     write_cluster3d(folder / "cluster.data")
     (folder / "in.cluster").write_text(CLUSTER3D.format(sort=sort))
     out = runner.run("lmp_bedload", folder / "in.cluster", nprocs=nprocs).stdout
-    return thermo(out), read_frames(folder / "final.dump")[-1]
+    return thermo_table(out), read_frames(folder / "final.dump")[-1]
 
 
 def test_dense_3d_cluster_guarantees_and_rank_independence(tmp_path):

@@ -9,7 +9,7 @@ import pytest
 
 import bedload
 from bedload import runner
-from conftest import LammpsScene, closing_factory, expect_lammps_error, sorted_by_id
+from conftest import LammpsScene, closing_factory, expect_lammps_error, sorted_by_id, thermo_table
 
 D = 0.5
 RTOL = 1e-12    # binary collisions of straight-moving grains are exact
@@ -276,16 +276,7 @@ def run_cluster(tmp_path, name, nprocs=1, sort="1000 0.0", which="lmp_bedload"):
 
 
 def thermo_rows(out):
-    rows, on = [], False
-    for line in out.splitlines():
-        if line.split()[:2] == ["Step", "c_p[1]"]:
-            on = True
-            continue
-        if on and line.startswith("Loop"):
-            on = False
-        if on:
-            rows.append([float(v) for v in line.split()])
-    return np.array(rows)
+    return thermo_table(out)[1]
 
 
 def test_ranks_and_neighbor_order_give_the_same_collisions(tmp_path):
