@@ -85,23 +85,31 @@ def errors(result, reference):
             "hop_length": rel("hop_length"), "hop_height": rel("hop_height")}
 
 
-def sweep_run(run, args, out):
+def multi_starts(run, target_grains, base, seeds=(0, 1)):
+    """The main job's stage-2 starts of a run: a single stage (500 grains, 5 s) gives p(y)
+    and the mean grain velocity, the MPM control volume holds about target_grains, placed
+    by p(y) once per seed. Returns (case, grains, [init data files])."""
     case = model.case(run)
-    base = out / f"run{run}"
     settings = replace(pipeline.QUICK, runs=(run,), single_grains=500, block=1.0, blocks=5,
                        spinup=1.0, tolerance=1e-12, dump_time=5.0, trace_time=0.0,
                        traced=2)
     import io
     with pipeline.Progress(io.StringIO()) as progress:
         single = pipeline.single_stage(case, settings, base, progress)
-    grains, length = model.control_volume(case, single["u_mean"], args.grains)
+    grains, length = model.control_volume(case, single["u_mean"], target_grains)
     profile = stats.online_profile(pipeline.stage_dir(base, run, "single") / "profile.txt")
     inits = []
-    for seed in (0, 1):
+    for seed in seeds:
         placed = pipeline.place_grains(profile, case, grains, length, 1000 * run + seed)
         init = base / f"init{seed}.data"
         pipeline.write_data(init, case, placed, length, f"accuracy sweep run {run} seed {seed}")
         inits.append(init)
+    return case, grains, inits
+
+
+def sweep_run(run, args, out):
+    base = out / f"run{run}"
+    case, grains, inits = multi_starts(run, args.grains, base)
     results = [run_multi(case, inits[0], base / f"dt{f:g}", f, args) for f in FACTORS]
     twin = run_multi(case, inits[1], base / f"dt{FACTORS[0]:g}_seed1", FACTORS[0], args, seed=1)
     options = [run_multi(case, inits[0], base / ("opt_" + "_".join(f"{k}{v:g}" for k, v in o.items())),

@@ -19,22 +19,23 @@
 
 namespace BEDLOAD {
 
-// A rebound slower than this is a resting contact (zero normal restitution, no collision
-// counted): the speed that would lift a grain by 1% of its diameter against its submerged
-// weight, sqrt(2 g' 0.01 d) (the rest rule of fix bedload/wall), or the speed the submerged
-// weight takes away in one step, g' dt, whichever is larger (velocity).
+// The bed's rest rule (fix bedload/wall): a rebound that would lift a grain by less than
+// 1% of its diameter against its submerged weight, sqrt(2 g' 0.01 d), rests (velocity).
 constexpr double kRestHopFraction = 0.01;
 
-// The bed's rest rule alone (fix bedload/wall): sqrt(2 g' 0.01 d), 0 without weight.
 inline double hop_rest_speed(double g_eff, double diameter)
 {
   return g_eff > 0.0 ? std::sqrt(2.0 * g_eff * kRestHopFraction * diameter) : 0.0;
 }
 
-inline double rest_speed(double g_eff, double diameter, double dt)
+// The pair's rest rule: a grain-grain rebound slower than the speed the submerged weight
+// takes away in one step, g' dt, is a resting contact (zero normal restitution, no
+// collision counted). It vanishes as dt -> 0, so the small-step limit is the exact
+// sequence of binary collisions; a fixed threshold (the bed's) would not: it made about
+// 60% of run 3's grain-grain collisions plastic at 1/8 of the Eq. 7 step.
+inline double rest_speed(double g_eff, double dt)
 {
-  if (!(g_eff > 0.0)) return 0.0;
-  return std::max(hop_rest_speed(g_eff, diameter), g_eff * dt);
+  return g_eff > 0.0 ? g_eff * dt : 0.0;
 }
 
 // Submerged weight per inertial mass of a grain of mass m and volume V in a fluid of

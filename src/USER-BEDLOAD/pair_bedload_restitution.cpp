@@ -357,7 +357,7 @@ double PairBedloadRestitution::rest_speed(int a, int b) const
     const double d = 2.0 * atom->radius[i];
     const double g_eff = BEDLOAD::submerged_gravity(
         gravity, atom->rmass[i], BEDLOAD::sphere_volume(d), inertia_rho, inertia_cm);
-    speed = std::max(speed, BEDLOAD::rest_speed(g_eff, d, update->dt));
+    speed = std::max(speed, BEDLOAD::rest_speed(g_eff, update->dt));
   }
   return speed;
 }
@@ -680,11 +680,12 @@ bool PairBedloadRestitution::contact_solve(double &step_collisions)
       Vec3 n;
       const EventKind kind = next_event(a, b, tau, n);
       const double reach = atom->radius[a] + atom->radius[b];
+      double distance = reach;    // pending events: at contact
       if (kind != EVENT_COLLIDE && kind != EVENT_REST) {
         const Vec3 r(x[a][0] - x[b][0], x[a][1] - x[b][1], x[a][2] - x[b][2]);
         const double near = reach * (1.0 + kNearGap);
         if (r.squaredNorm() >= near * near) continue;
-        const double distance = r.norm();
+        distance = r.norm();
         n = distance > 0.0 ? Vec3(r / distance) : Vec3(0.0, 1.0, 0.0);
         tau = 1.0;
       }
@@ -693,6 +694,7 @@ bool PairBedloadRestitution::contact_solve(double &step_collisions)
       c.b = b;
       c.tau = tau;
       c.fast = kind == EVENT_COLLIDE;
+      c.allowed_approach = std::max(distance - reach, 0.0) / dt;
       c.solve.normal = n;
       contacts.push_back(c);
       min_reach = std::min(min_reach, reach);
@@ -729,6 +731,7 @@ bool PairBedloadRestitution::contact_solve(double &step_collisions)
       const Vec3 w0(v[a][0] - v[b][0], v[a][1] - v[b][1], v[a][2] - v[b][2]);
       BEDLOAD::set_contact_targets(c.solve, w0, e_p[type[a]][type[b]], f_p[type[a]][type[b]],
                                    c.fast, restitution);
+      if (!c.solve.impacting) c.solve.normal_target = -c.allowed_approach;
       // the start: the tangential impulse of an impacting contact, the last step's normal
       // impulse of a resting one
       c.impulse_step = c.solve.tangential_impulse;

@@ -85,6 +85,9 @@ class PairBedloadRestitution : public Pair {
     int a, b;      // atom indices, a the lower atom ID; normal from b to a
     double tau;    // fraction of the step at which the contact began (1: at the end)
     bool fast;     // approaching fast enough to rebound: a collision
+    // a pair near contact without a pending event may still close its gap within a step:
+    // the solve limits its approach to gap / dt, not to 0 (velocity)
+    double allowed_approach = 0.0;
     BEDLOAD::SolveContact solve;
     BEDLOAD::Vec3 impulse_step =
         BEDLOAD::Vec3::Zero();    // this iteration's increment (impulse or displacement)

@@ -175,8 +175,10 @@ TEST(ContactSolve, RestRuleFollowsTheBedAndTheStep)
   const double volume = BEDLOAD::sphere_volume(d), mass = 2.65 * volume;
   const double g_eff = BEDLOAD::submerged_gravity(g, mass, volume, rho, cm);
   EXPECT_NEAR(g_eff, g * 1.65 / 3.15, 1e-12 * g);
-  // small step: the bed's rule sqrt(2 g' 0.01 d); large step: g' dt
-  EXPECT_NEAR(BEDLOAD::rest_speed(g_eff, d, 1e-4), std::sqrt(2.0 * g_eff * 0.01 * d), 1e-12);
-  EXPECT_NEAR(BEDLOAD::rest_speed(g_eff, d, 0.05), g_eff * 0.05, 1e-12);
-  EXPECT_EQ(BEDLOAD::rest_speed(0.0, d, 0.05), 0.0);    // no weight: nothing rests
+  // the bed's rule sqrt(2 g' 0.01 d); the pair's g' dt (vanishing with the step)
+  EXPECT_NEAR(BEDLOAD::hop_rest_speed(g_eff, d), std::sqrt(2.0 * g_eff * 0.01 * d), 1e-12);
+  EXPECT_NEAR(BEDLOAD::rest_speed(g_eff, 0.05), g_eff * 0.05, 1e-12);
+  EXPECT_NEAR(BEDLOAD::rest_speed(g_eff, 1e-4), g_eff * 1e-4, 1e-12);
+  EXPECT_EQ(BEDLOAD::rest_speed(0.0, 0.05), 0.0);    // no weight: nothing rests
+  EXPECT_EQ(BEDLOAD::hop_rest_speed(0.0, d), 0.0);
 }

@@ -109,11 +109,13 @@ def test_grains_at_rest_stay_on_the_bed(tmp_path):
     last = list(DumpFile(tmp_path / "grains.dump.gz"))[-1]
     assert np.all(last["y"] < 1.2 * D)     # on the bed: centres below 1.2 d
     # resting grains are on the bed surface (they slide along it without friction: no
-    # rotation in the model): within 1e-3 d of touching a bed grain (measured: at most
-    # 1e-4 d, for grains nudged by a neighbour's collision in their last step)
+    # rotation in the model): within 2e-3 d of touching a bed grain (measured: at most
+    # 1e-4 d with binary collisions only; 1.4e-3 d with the contact solve, which moves a
+    # grain pressed by a resting neighbour by its velocity change times the step, about
+    # g' dt^2 = 1.3e-3 d here, before the bed places it again in the next step)
     resting = last["f_bed[1]"] == 2
     gap = hard_cases.nearest_bed_distance(last["x"][resting], last["y"][resting]) / D - 1
-    assert np.all(gap >= -ROUND_OFF) and np.all(gap < 1e-3), gap
+    assert np.all(gap >= -ROUND_OFF) and np.all(gap < 2e-3), gap
     # sliding along the bed: vertical speed below the horizontal one, up to what one step of
     # the weight gives (resting neighbours push each other through the contact solve)
     assert np.all(np.abs(last["vy"][resting]) < np.abs(last["vx"][resting]) + 980 * s["dt"])
