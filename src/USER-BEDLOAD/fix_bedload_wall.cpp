@@ -702,7 +702,8 @@ bool FixBedloadWall::keep_off_bed(int i)
 
 bool FixBedloadWall::hold_on_bed(int i)
 {
-  if (!(atom->mask[i] & groupbit)) return false;
+  // only a resting grain: the others' velocity into the bed is an impact, for the next step
+  if (!(atom->mask[i] & groupbit) || peratom[i][COL_STATE] != STATE_RESTING) return false;
   return bed_style == BED_FLAT ? keep_off(bed_plane, i, false) : keep_off(bed_row, i, false);
 }
 

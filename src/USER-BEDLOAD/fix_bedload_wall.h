@@ -72,7 +72,8 @@ class FixBedloadWall : public FixBedloadPerAtom {
   // is put back on its surface without velocity into it; true if it was moved or slowed
   bool keep_off_bed(int i);
   // for the pair's contact solve: removes the velocity of grain i into the bed where it
-  // touches it, without moving it; true if the velocity changed
+  // touches it, without moving it, if the grain rests on the bed (a flying grain's velocity
+  // into the bed is an impact, resolved by this fix in the next step); true if it changed
   bool hold_on_bed(int i);
 
  private:

@@ -802,9 +802,16 @@ bool PairBedloadRestitution::contact_solve(double &step_collisions)
   for (int i = 0; i < nlocal; i++) {
     if (solve_count[i] == 0.0 || frozen(i)) continue;
     const double rest_of_step = (1.0 - contact_start[i]) * dt;
-    for (int k = 0; k < 3; k++) x[i][k] += rest_of_step * (v[i][k] - v_before[3 * i + k]);
-    changed[i] = 1.0;
-    if (wall) wall->keep_off_bed(i);
+    bool displaced = false;
+    for (int k = 0; k < 3; k++) {
+      const double dx = rest_of_step * (v[i][k] - v_before[3 * i + k]);
+      x[i][k] += dx;
+      displaced = displaced || dx != 0.0;
+    }
+    changed[i] = 1.0;    // a candidate of the position projection
+    // a grain the solve moved into the bed goes back on it (one it did not move keeps its
+    // velocity: into the bed, that is an impact for fix bedload/wall in the next step)
+    if (wall && displaced) wall->keep_off_bed(i);
   }
   comm_mode = COMM_POS;
   BEDLOAD::forward_comm(comm, this);
@@ -864,6 +871,7 @@ void PairBedloadRestitution::apply_increments(bool velocities)
   const int nlocal = atom->nlocal;
   for (int i = 0; i < nlocal; i++) {
     const int first = adjacency_start[i], last = adjacency_start[i + 1];
+    recompute[i] = 0;    // reused in the solve: moved by this call
     if (first == last || frozen(i)) continue;
     Vec3 sum = Vec3::Zero();
     for (int e = first; e < last; e++) {
@@ -876,6 +884,7 @@ void PairBedloadRestitution::apply_increments(bool velocities)
     }
     const double inv = inverse_mass(i);
     for (int k = 0; k < 3; k++) target[i][k] += inv * sum[k];
+    recompute[i] = inv * sum != Vec3::Zero() ? 1 : 0;
   }
 }
 
@@ -958,7 +967,7 @@ int PairBedloadRestitution::position_iterations(double &worst)
     for (;;) {
       apply_increments(false);
       for (int i = 0; i < nlocal; i++)
-        if (solve_count[i] > 0.0) {
+        if (recompute[i]) {    // pushed in this pass
           changed[i] = 1.0;
           if (wall) wall->keep_off_bed(i);
         }
