@@ -694,6 +694,7 @@ bool PairBedloadRestitution::contact_solve(double &step_collisions)
       c.b = b;
       c.tau = tau;
       c.fast = kind == EVENT_COLLIDE;
+      c.near = kind != EVENT_COLLIDE && kind != EVENT_REST;
       c.allowed_approach = std::max(distance - reach, 0.0) / dt;
       c.solve.normal = n;
       contacts.push_back(c);
@@ -731,7 +732,10 @@ bool PairBedloadRestitution::contact_solve(double &step_collisions)
       const Vec3 w0(v[a][0] - v[b][0], v[a][1] - v[b][1], v[a][2] - v[b][2]);
       BEDLOAD::set_contact_targets(c.solve, w0, e_p[type[a]][type[b]], f_p[type[a]][type[b]],
                                    c.fast, restitution);
-      if (!c.solve.impacting) c.solve.normal_target = -c.allowed_approach;
+      if (c.near)
+        c.solve.normal_target = std::min(w0.dot(c.solve.normal), 0.0) - c.allowed_approach;
+      else if (!c.solve.impacting)
+        c.solve.normal_target = 0.0;
       // the start: the tangential impulse of an impacting contact, the last step's normal
       // impulse of a resting one
       c.impulse_step = c.solve.tangential_impulse;
@@ -1014,6 +1018,7 @@ double PairBedloadRestitution::position_candidates()
       c.b = tag[i] < tag[j] ? j : i;
       c.tau = 1.0;
       c.fast = false;
+      c.near = true;
       contacts.push_back(c);
       if (i < nlocal) solve_count[i] += 1.0;
       if (j < nlocal) solve_count[j] += 1.0;

@@ -85,8 +85,11 @@ class PairBedloadRestitution : public Pair {
     int a, b;      // atom indices, a the lower atom ID; normal from b to a
     double tau;    // fraction of the step at which the contact began (1: at the end)
     bool fast;     // approaching fast enough to rebound: a collision
-    // a pair near contact without a pending event may still close its gap within a step:
-    // the solve limits its approach to gap / dt, not to 0 (velocity)
+    bool near;     // no pending event: a pair closer than (1 + kNearGap)(r_i + r_j)
+    // a near pair's velocity change may close at most its gap within the rest of the step:
+    // gap / dt (velocity). Its own approach is left to the next step's rounds, which
+    // resolve it as a collision with restitution (limiting the approach itself would make
+    // every such collision plastic, a speculative contact)
     double allowed_approach = 0.0;
     BEDLOAD::SolveContact solve;
     BEDLOAD::Vec3 impulse_step =
