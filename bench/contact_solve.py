@@ -10,7 +10,7 @@ A. Accuracy, runs 1, 3 and 5 of Table 1 in multi mode (1000 grains, 10 s of stat
 B. Run 5 multi with 2000 grains at 8x the Eq. 7 step for 20 s, default settings: steps
    over the tolerance, the worst overlap in 200 dumped frames, energy redos, NaN, lost grains.
 C. Wall-clock cost on the main job's stage-2 start of run 3 (5000 grains): new and old
-   scheme alternated, three times each, best of three, loop time of the statistics run
+   scheme alternated, five times each, best of five, loop time of the statistics run
    (1 s after a 1 s spin-up) per particle-step.
 D. A dense case: examples/contacts/in.landing3d (360 grains landing in 3d, 0.5 s), new and
    old scheme: loop time, overlaps at the end, steps over the tolerance.
@@ -100,26 +100,45 @@ def hard(out):
     return result
 
 
-def cost(out, repeats=3):
+def cost(out, repeats=5):
     base = out / "run3_cost"
     case, grains, inits = ac.multi_starts(3, 5000, base, seeds=(0,))
     args = SimpleNamespace(time=1.0)
     times = {"new": [], "old": []}
+    pair_times = {"new": [], "old": []}    # the pair's own section of the loop time
     steps = None
     for k in range(repeats):
         for label, options in (("new", NEW), ("old", OLD)):
-            r = ac.run_multi(case, inits[0], base / f"{label}{k}", 1.0, args, options=options)
+            folder = base / f"{label}{k}"
+            r = ac.run_multi(case, inits[0], folder, 1.0, args, options=options)
             steps = r["summary"]["steps"]
             times[label].append(r["cpu_s"] / (steps * grains))
+            pair_times[label].append(pair_seconds(folder / "log.lammps") / (steps * grains))
     best = {k: min(v) for k, v in times.items()}
+    best_pair = {k: min(v) for k, v in pair_times.items()}
     result = {"grains": grains, "steps": steps, "per_particle_step_s": times, "best": best,
-              "ratio_new_to_old": best["new"] / best["old"]}
+              "ratio_new_to_old": best["new"] / best["old"],
+              "pair_per_particle_step_s": pair_times, "best_pair": best_pair,
+              "pair_ratio_new_to_old": best_pair["new"] / best_pair["old"]}
     print(f"C run 3 stage-2 start, {grains} grains, {steps:.0f} steps: best of {repeats} "
           f"{best['new'] * 1e6:.3f} us (new) and {best['old'] * 1e6:.3f} us (old) per "
           f"particle-step: new/old = {result['ratio_new_to_old']:.3f}; all: " +
           ", ".join(f"{k} " + " ".join(f"{t * 1e6:.3f}" for t in v) for k, v in times.items()),
           flush=True)
+    print(f"C the pair alone: best of {repeats} {best_pair['new'] * 1e6:.4f} us (new) and "
+          f"{best_pair['old'] * 1e6:.4f} us (old) per particle-step: new/old = "
+          f"{result['pair_ratio_new_to_old']:.3f}; all: " +
+          ", ".join(f"{k} " + " ".join(f"{t * 1e6:.4f}" for t in v)
+                    for k, v in pair_times.items()), flush=True)
     return result
+
+
+PAIR_SECTION = re.compile(r"^Pair\s*\|\s*([0-9.eE+-]+)", re.M)
+
+
+def pair_seconds(log):
+    """Seconds in the Pair section of the last run's timing breakdown (min over ranks)."""
+    return float(PAIR_SECTION.findall(Path(log).read_text())[-1])
 
 
 LOOP = re.compile(r"Loop time of ([0-9.eE+-]+) on \d+ procs for (\d+) steps with (\d+) atoms")

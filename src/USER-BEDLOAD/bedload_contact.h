@@ -38,6 +38,20 @@ inline double rest_speed(double g_eff, double dt)
   return g_eff > 0.0 ? g_eff * dt : 0.0;
 }
 
+// Normal target of a near pair (closer than 1.01 (r_a + r_b), no contact within the step)
+// whose gap the solve may close by at most `allowed_approach` = gap / dt (velocity). A pair
+// approaching fast enough to rebound (f_p |w0.n| >= the rest speed) keeps its approach,
+// which the next step's rounds resolve as a collision with restitution: limiting it would
+// make that collision plastic (a speculative contact; at small steps a pair spends many
+// steps in the near band, so most collisions would be). A slower or separating pair is
+// treated as a resting contact: its approach is limited to the gap, which keeps resting
+// layers from closing on each other (velocity).
+inline double near_pair_target(double wn0, double allowed_approach, double f_p, double rest_speed)
+{
+  const bool rebounds = wn0 < 0.0 && -f_p * wn0 >= rest_speed;
+  return rebounds ? wn0 - allowed_approach : -allowed_approach;
+}
+
 // Submerged weight per inertial mass of a grain of mass m and volume V in a fluid of
 // density rho with added-mass coefficient C_M: g' = g (m - rho V) / (m + C_M rho V).
 inline double submerged_gravity(double g, double mass, double volume, double rho, double cm)

@@ -733,7 +733,8 @@ bool PairBedloadRestitution::contact_solve(double &step_collisions)
       BEDLOAD::set_contact_targets(c.solve, w0, e_p[type[a]][type[b]], f_p[type[a]][type[b]],
                                    c.fast, restitution);
       if (c.near)
-        c.solve.normal_target = std::min(w0.dot(c.solve.normal), 0.0) - c.allowed_approach;
+        c.solve.normal_target = BEDLOAD::near_pair_target(
+            w0.dot(c.solve.normal), c.allowed_approach, f_p[type[a]][type[b]], rest_speed(a, b));
       else if (!c.solve.impacting)
         c.solve.normal_target = 0.0;
       // the start: the tangential impulse of an impacting contact, the last step's normal

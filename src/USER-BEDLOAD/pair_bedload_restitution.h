@@ -86,10 +86,7 @@ class PairBedloadRestitution : public Pair {
     double tau;    // fraction of the step at which the contact began (1: at the end)
     bool fast;     // approaching fast enough to rebound: a collision
     bool near;     // no pending event: a pair closer than (1 + kNearGap)(r_i + r_j)
-    // a near pair's velocity change may close at most its gap within the rest of the step:
-    // gap / dt (velocity). Its own approach is left to the next step's rounds, which
-    // resolve it as a collision with restitution (limiting the approach itself would make
-    // every such collision plastic, a speculative contact)
+    // the gap a near pair may close in one step, gap / dt (BEDLOAD::near_pair_target)
     double allowed_approach = 0.0;
     BEDLOAD::SolveContact solve;
     BEDLOAD::Vec3 impulse_step =

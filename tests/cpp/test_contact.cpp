@@ -182,3 +182,20 @@ TEST(ContactSolve, RestRuleFollowsTheBedAndTheStep)
   EXPECT_EQ(BEDLOAD::rest_speed(0.0, 0.05), 0.0);    // no weight: nothing rests
   EXPECT_EQ(BEDLOAD::hop_rest_speed(0.0, d), 0.0);
 }
+
+TEST(ContactSolve, NearPairKeepsAnApproachThatRebounds)
+{
+  const double gap_speed = 0.2, f_p = 0.8, rest = 0.5;    // cm/s
+  // fast enough to rebound (0.8 * 10 > 0.5): the approach stays for the next step's
+  // collision, only the solve's own change may close the gap
+  EXPECT_DOUBLE_EQ(BEDLOAD::near_pair_target(-10.0, gap_speed, f_p, rest), -10.2);
+  // too slow to rebound (0.8 * 0.5 < 0.5) or separating: a resting contact, closing at
+  // most the gap in the step
+  EXPECT_DOUBLE_EQ(BEDLOAD::near_pair_target(-0.5, gap_speed, f_p, rest), -gap_speed);
+  EXPECT_DOUBLE_EQ(BEDLOAD::near_pair_target(3.0, gap_speed, f_p, rest), -gap_speed);
+  // no rest speed (small-step limit, or no weight): every approach is kept
+  EXPECT_DOUBLE_EQ(BEDLOAD::near_pair_target(-1e-6, gap_speed, f_p, 0.0), -1e-6 - gap_speed);
+  // a target never asks more than non-penetration: the solve stays dissipative
+  for (const double wn : {-10.0, -0.5, 0.0, 3.0})
+    EXPECT_LE(BEDLOAD::near_pair_target(wn, gap_speed, f_p, rest), 0.0);
+}
