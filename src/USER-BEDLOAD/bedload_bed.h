@@ -1,7 +1,7 @@
 /* -*- c++ -*- ----------------------------------------------------------
    BEDLOAD: Lagrangian bed-load sediment transport for LAMMPS.
 
-   Bed geometry sub-models for fix bedload/wall (MODEL.md section 2), free of
+   Bed geometry sub-models for fix bedload/wall (doc/model.md, section 2), free of
    LAMMPS headers so that the unit tests and the fix share them:
      BedPlane  a flat bed surface;
      BedRow    a periodic row of fixed bed grains along the flow (x), centres at

@@ -1,6 +1,6 @@
 /* -*- c++ -*- ----------------------------------------------------------
    BEDLOAD: Lagrangian bed-load sediment transport for LAMMPS.
-   Convergence measures of binned statistics (MODEL.md section 4, step 4):
+   Convergence measures of binned statistics (doc/model.md, section 4, step 4):
    how much a height distribution p(y) and a profile such as u_p(y) changed
    between two successive block estimates. Stateless; shared by
    fix bedload/converge, the C++ tests and (re-implemented) the Python tools.

@@ -28,7 +28,7 @@ using Vec3 = Eigen::Vector3d;
 constexpr double kPi = 3.14159265358979323846;
 
 // ---------------------------------------------------------------------
-// Sphere geometry (MODEL.md Eq. 1: A2 = pi/4, A3 = pi/6)
+// Sphere geometry (doc/model.md, Eq. 1: A2 = pi/4, A3 = pi/6)
 // ---------------------------------------------------------------------
 
 inline double sphere_volume(double diameter)
@@ -42,7 +42,7 @@ inline double sphere_projected_area(double diameter)
 }
 
 // ---------------------------------------------------------------------
-// Drag law (MODEL.md Eq. 2): C_D = cd_inf + c_re / Re, Re = d |w| / nu
+// Drag law (doc/model.md, Eq. 2): C_D = cd_inf + c_re / Re, Re = d |w| / nu
 // ---------------------------------------------------------------------
 
 struct DragLaw {
@@ -95,7 +95,7 @@ inline Vec3 drag_force(const Vec3 &slip, double diameter, double rho_fluid, doub
 }
 
 // ---------------------------------------------------------------------
-// Mean-flow profile (MODEL.md section 1): logarithmic law over a rough bed
+// Mean-flow profile (doc/model.md, section 1): logarithmic law over a rough bed
 // ---------------------------------------------------------------------
 
 struct LogLaw {
@@ -179,7 +179,7 @@ BEDLOAD_ALWAYS_INLINE void relaxed_first_half(const Vec3 &u0, const Vec3 &accel,
 }
 
 // ---------------------------------------------------------------------
-// Rebound at the bed (MODEL.md Eq. 3): e keeps the tangential part, f reverses and
+// Rebound at the bed (doc/model.md, Eq. 3): e keeps the tangential part, f reverses and
 // reduces the normal one. n is the unit contact normal, from the bed grain's centre to
 // the moving grain's centre (or the plane's upward normal).
 // ---------------------------------------------------------------------
@@ -203,7 +203,7 @@ inline Eigen::Matrix2d rebound_matrix(double alpha, double e, double f)
 // ---------------------------------------------------------------------
 // Swept contact: the first moment along the chord x0 -> x1 (fraction tau in [0, 1]) at
 // which a moving sphere's centre is exactly `reach` (the sum of radii) from `centre`,
-// while approaching. Linear interpolation between the step's end points, as in MODEL.md
+// while approaching. Linear interpolation between the step's end points, as in doc/model.md,
 // section 3. Returns tau, 0 for a sphere that starts inside and moves deeper, and a
 // negative value for no contact.
 // ---------------------------------------------------------------------
@@ -235,7 +235,7 @@ inline double swept_plane_contact(double height0, double height1, double surface
 }
 
 // ---------------------------------------------------------------------
-// Grain-grain collision (MODEL.md Eqs. 4-6, vector form): with w = v1 - v2 split along the
+// Grain-grain collision (doc/model.md, Eqs. 4-6, vector form): with w = v1 - v2 split along the
 // unit normal n (from grain 2 to grain 1) and the contact plane, f_p reverses and reduces
 // the normal part of w, e_p keeps the tangential part. Grain 1 takes the share m2/(m1+m2)
 // of the change, grain 2 the share m1/(m1+m2): momentum is conserved exactly.

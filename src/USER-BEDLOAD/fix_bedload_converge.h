@@ -2,7 +2,7 @@
    BEDLOAD: Lagrangian bed-load sediment transport for LAMMPS.
    fix bedload/converge: block-by-block convergence of binned running
    statistics (p(y) and profiles such as u_p(y) from fix ave/chunk), with an
-   optional stop of the run once they no longer change (MODEL.md section 4).
+   optional stop of the run once they no longer change (doc/model.md, section 4).
 ------------------------------------------------------------------------- */
 
 #ifdef FIX_CLASS

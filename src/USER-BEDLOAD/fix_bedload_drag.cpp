@@ -1,6 +1,6 @@
 /* ----------------------------------------------------------------------
    BEDLOAD: Lagrangian bed-load sediment transport for LAMMPS.
-   fix bedload/drag: fluid forces of MODEL.md Eq. 1 with an exponential
+   fix bedload/drag: fluid forces of doc/model.md, Eq. 1 with an exponential
    (exponential-time-differencing) velocity-Verlet integrator.
 ------------------------------------------------------------------------- */
 

@@ -1,6 +1,6 @@
 /* -*- c++ -*- ----------------------------------------------------------
    BEDLOAD: Lagrangian bed-load sediment transport for LAMMPS.
-   fix bedload/drag: fluid forces of MODEL.md Eq. 1 (drag, added mass,
+   fix bedload/drag: fluid forces of doc/model.md, Eq. 1 (drag, added mass,
    submerged weight, mean flow) with an exponential time integrator.
 ------------------------------------------------------------------------- */
 

@@ -1,6 +1,6 @@
 /* ----------------------------------------------------------------------
    BEDLOAD: Lagrangian bed-load sediment transport for LAMMPS.
-   fix bedload/wall: rough bed, swept contacts, rebound (MODEL.md Eq. 3),
+   fix bedload/wall: rough bed, swept contacts, rebound (doc/model.md, Eq. 3),
    rest and rolling, bed-contact and hop statistics.
 ------------------------------------------------------------------------- */
 

@@ -1,6 +1,6 @@
 /* -*- c++ -*- ----------------------------------------------------------
    BEDLOAD: Lagrangian bed-load sediment transport for LAMMPS.
-   fix bedload/wall: the rough bed of MODEL.md section 2 (flat, regular or
+   fix bedload/wall: the rough bed of doc/model.md, section 2 (flat, regular or
    random row of fixed bed grains), swept contact detection, the rebound
    of Eq. 3, rest and rolling, and bed-contact and hop statistics.
 ------------------------------------------------------------------------- */

@@ -1,6 +1,6 @@
 /* ----------------------------------------------------------------------
    BEDLOAD: Lagrangian bed-load sediment transport for LAMMPS.
-   pair bedload/restitution: hard-sphere collisions (MODEL.md Eqs. 4-6).
+   pair bedload/restitution: hard-sphere collisions (doc/model.md, Eqs. 4-6).
 
    Method (see doc/pair_bedload_restitution.rst): after the grains moved,
    collisions of the step are resolved in rounds. In a round every grain

@@ -1,7 +1,7 @@
 /* -*- c++ -*- ----------------------------------------------------------
    BEDLOAD: Lagrangian bed-load sediment transport for LAMMPS.
    pair bedload/restitution: hard-sphere grain-grain collisions with two
-   restitution coefficients (MODEL.md section 3, Eqs. 4-6), resolved in
+   restitution coefficients (doc/model.md, section 3, Eqs. 4-6), resolved in
    rounds of disjoint binary collisions so that several collisions of one
    grain in one step, clusters and grains squeezed against the bed work.
 ------------------------------------------------------------------------- */

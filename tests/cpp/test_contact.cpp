@@ -170,7 +170,7 @@ TEST(ContactSolve, MomentumOfMobileGrainsIsConservedByEverySweep)
 
 TEST(ContactSolve, RestRuleFollowsTheBedAndTheStep)
 {
-  // reference grains (MODEL.md section 5): g' = g (s - 1) / (s + C_M), s = 2.65, C_M = 0.5
+  // reference grains (doc/model.md, section 5): g' = g (s - 1) / (s + C_M), s = 2.65, C_M = 0.5
   const double g = 980.0, d = 0.5, rho = 1.0, cm = 0.5;
   const double volume = BEDLOAD::sphere_volume(d), mass = 2.65 * volume;
   const double g_eff = BEDLOAD::submerged_gravity(g, mass, volume, rho, cm);

@@ -11,7 +11,7 @@ using BEDLOAD::Vec3;
 namespace {
 constexpr double kRoundoff = 1e-13;    // relative, for closed forms evaluated two ways
 
-// reference material (MODEL.md section 5, CGS)
+// reference material (doc/model.md, section 5, CGS)
 constexpr double kD = 0.5, kRho = 1.0, kNu = 0.01;
 
 // phi_n(z) = sum_k (-z)^k / (k+n)!, summed in long double below z = 1 (no cancellation),
@@ -99,7 +99,7 @@ TEST(LogLaw, MatchesRoughWallFormAndVanishesBelowKs30)
   law.ustar = 9.4;
   law.ks = kD;
   law.datum = 1.0;
-  // U/u* = 8.5 + ln(y/ks)/kappa  (MODEL.md: the same law; 8.5 stands for ln(30)/0.4 = 8.503)
+  // U/u* = 8.5 + ln(y/ks)/kappa  (doc/model.md: the same law; 8.5 stands for ln(30)/0.4 = 8.503)
   for (double y : {0.05, 0.5, 2.0, 10.0}) {
     const double expected = law.ustar * (std::log(30.0) / 0.4 + std::log(y / law.ks) / 0.4);
     EXPECT_NEAR(BEDLOAD::log_law_velocity(law.datum + y, law), expected, 1e-12 * expected);
