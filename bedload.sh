@@ -8,7 +8,9 @@
 #                        other options: ./bedload.sh run --help
 #   ./bedload.sh test    the whole test suite: C++ unit tests (CTest) and pytest, through
 #                        lmp_bedload, `plugin load` (builds LAMMPS with PLUGIN) and an
-#                        in-tree LAMMPS build
+#                        in-tree LAMMPS build; then the plugin and in-tree runners and the
+#                        quick main job again on LAMMPS 4Feb2025 (LAMMPS builds are cached
+#                        outside the clone: scripts/build-lammps.sh)
 #   ./bedload.sh build   dependencies and build only
 set -euo pipefail
 repo=$(cd "$(dirname "$0")" && pwd)
@@ -17,39 +19,83 @@ python=/usr/bin/python3
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMP_NUM_THREADS=1
 
 build_package() {
-  "$repo/scripts/install-deps.sh" >/dev/null
-  cmake -S "$repo" -B "$build" -DCMAKE_BUILD_TYPE=Release >"$build.configure.log" 2>&1 ||
-    { cat "$build.configure.log"; exit 1; }
+  local lammps_source
+  lammps_source=$("$repo/scripts/install-deps.sh")
+  cmake -S "$repo" -B "$build" -DCMAKE_BUILD_TYPE=Release -DLAMMPS_SOURCE_DIR="$lammps_source" \
+    >"$build.configure.log" 2>&1 || { cat "$build.configure.log"; exit 1; }
   cmake --build "$build" -j "$(nproc)" >"$build.build.log" 2>&1 ||
     { tail -60 "$build.build.log"; exit 1; }
 }
 
+# bedloadplugin.so against another LAMMPS's headers, in build-<label>/ (e.g. 4Feb2025)
+build_plugin_for() {
+  local label=$1 lammps_source
+  lammps_source=$("$repo/scripts/lammps-source.sh" "$label")
+  cmake -S "$repo" -B "$build-$label" -DCMAKE_BUILD_TYPE=Release -DLAMMPS_SOURCE_DIR="$lammps_source" \
+    -DBEDLOAD_WITH_INSTALLED_LAMMPS=OFF -DBEDLOAD_WITH_TESTS=OFF >"$build-$label.configure.log" 2>&1 ||
+    { cat "$build-$label.configure.log"; exit 1; }
+  cmake --build "$build-$label" -j "$(nproc)" >"$build-$label.build.log" 2>&1 ||
+    { tail -60 "$build-$label.build.log"; exit 1; }
+}
+
+pytest_status() {    # pytest's exit status, where collecting nothing is a failure
+  local status=$1
+  if [ "$status" -eq 5 ]; then
+    echo "pytest collected no tests" >&2
+    return 1
+  fi
+  return "$status"
+}
+
 run_main_job() {
+  local arg
+  for arg in "$@"; do    # --help answers at once: nothing to install or build for it
+    if [ "$arg" = --help ] || [ "$arg" = -h ]; then
+      PYTHONPATH="$repo/python" exec "$python" -m bedload run "$@"
+    fi
+  done
   build_package
   echo "== BEDLOAD main job: Table 1 runs 1-5, single and multi (python/bedload/pipeline.py)"
   cd "$repo"
-  PYTHONPATH="$repo/python" "$python" -m bedload.pipeline "$@"
+  PYTHONPATH="$repo/python" "$python" -m bedload run "$@"
 }
 
 run_tests() {
   build_package
-  echo "== building LAMMPS with the PLUGIN package (first time: about 4 minutes)"
-  "$repo/scripts/build-lammps-plugin.sh" >/dev/null
-  echo "== building LAMMPS with the BEDLOAD styles in-tree (first time: about 4 minutes)"
-  "$repo/scripts/build-lammps-intree.sh" >/dev/null
+  echo "== LAMMPS $(lammps_label installed) with the PLUGIN package, and with the BEDLOAD styles in-tree (cached; first time about 4 minutes each)"
+  BEDLOAD_PLUGIN_LMP=$("$repo/scripts/build-lammps.sh" plugin installed)
+  BEDLOAD_INTREE_LMP=$("$repo/scripts/build-lammps.sh" intree installed)
+  export BEDLOAD_PLUGIN_LMP BEDLOAD_INTREE_LMP
   echo "== C++ unit tests (CTest)"
   (cd "$build" && ctest --output-on-failure)
   echo "== pytest (Debian's python3-pytest): lmp_bedload, plugin load, in-tree"
   cd "$repo"
-  set +e
-  BEDLOAD_REQUIRE_ALL_BUILDS=1 "$python" -m pytest "$@"
-  status=$?
-  set -e
-  if [ $status -eq 5 ]; then
-    echo "pytest collected no tests" >&2
-    exit 1
-  fi
-  exit $status
+  local status=0
+  BEDLOAD_REQUIRE_ALL_BUILDS=1 "$python" -m pytest "$@" || status=$?
+  pytest_status $status || exit 1
+
+  # the same suite's plugin and in-tree runners, and the quick main job, on LAMMPS 4Feb2025
+  echo "== LAMMPS 4Feb2025 (Debian 13's source) with PLUGIN, and in-tree (cached; first time about 5 minutes each)"
+  build_plugin_for 4Feb2025
+  BEDLOAD_PLUGIN_LMP=$("$repo/scripts/build-lammps.sh" plugin 4Feb2025)
+  BEDLOAD_INTREE_LMP=$("$repo/scripts/build-lammps.sh" intree 4Feb2025)
+  BEDLOAD_PLUGIN="$build-4Feb2025/bedloadplugin.so"
+  export BEDLOAD_PLUGIN BEDLOAD_PLUGIN_LMP BEDLOAD_INTREE_LMP
+  echo "== pytest on LAMMPS 4Feb2025: the plugin and in-tree runners"
+  status=0
+  BEDLOAD_REQUIRE_ALL_BUILDS=1 "$python" -m pytest -k "plugin or intree" "$@" || status=$?
+  pytest_status $status || exit 1
+  echo "== the quick main job on LAMMPS 4Feb2025 (plugin load)"
+  local out
+  out=$(mktemp -d)
+  PYTHONPATH="$repo/python" "$python" -m bedload run --quick --runner plugin --out "$out" || exit 1
+  grep -q "LAMMPS (4 Feb 2025" "$out/report.md" ||
+    { echo "the quick main job's report does not name LAMMPS 4 Feb 2025" >&2; exit 1; }
+  rm -rf "$out"
+}
+
+lammps_label() {    # the installed liblammps's version, for messages
+  dpkg-query -W -f='${Version}' liblammps-dev 2>/dev/null || echo "(installed)"
 }
 
 case "${1:-}" in

@@ -15,7 +15,7 @@ runs started from different placements (different seeds). CPU time is LAMMPS's l
 of the statistics run (one rank; the machine is shared, so read ratios, measured one
 after another in one invocation).
 
-Usage: /usr/bin/python3 bench/accuracy_cost.py [--runs 1 3 5] [--grains 1000] [--time 10]
+Usage: PYTHONPATH=python /usr/bin/python3 bench/accuracy_cost.py [--runs 1 3 5] [--grains 1000] [--time 10]
        [--out bench/results/accuracy] [--jobs 2]
 Writes accuracy.json, accuracy.md (table) and accuracy.png (error against cost).
 """
@@ -23,7 +23,6 @@ Writes accuracy.json, accuracy.md (table) and accuracy.png (error against cost).
 import argparse
 import json
 import re
-import sys
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import replace
 from pathlib import Path
@@ -31,7 +30,8 @@ from pathlib import Path
 import numpy as np
 
 REPO = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(REPO / "python"))
+# bedload from python/: run as PYTHONPATH=python /usr/bin/python3 bench/accuracy_cost.py
+# from the clone's top folder, or after pip install -e . (README, The main job)
 
 from bedload import model, pipeline, runner, stats  # noqa: E402
 
@@ -139,6 +139,7 @@ def sweep_run(run, args, out):
               f"{r['summary']['rounds_saturated']:.4f} of steps)", flush=True)
     print(f"run {run} sampling (two seeds at the smallest step): " +
           ", ".join(f"{k} {v:.4f}" for k, v in noise.items()), flush=True)
+    length = float(results[0]["summary"]["length"])    # the control volume's (cm)
     return {"run": run, "grains": grains, "length_d": length / case.d, "results": results,
             "options": options, "noise": noise}
 

@@ -15,22 +15,21 @@ C. Wall-clock cost on the main job's stage-2 start of run 3 (5000 grains): new a
 D. A dense case: examples/contacts/in.landing3d (360 grains landing in 3d, 0.5 s), new and
    old scheme: loop time, overlaps at the end, steps over the tolerance.
 
-Usage: /usr/bin/python3 bench/contact_solve.py [--parts A B C D] [--out bench/results/contacts]
+Usage: PYTHONPATH=python:tests/python /usr/bin/python3 bench/contact_solve.py [--parts A B C D] [--out bench/results/contacts]
 Writes contacts.json and prints one line per measurement (bench/results/contacts.log).
 """
 
 import argparse
 import json
 import re
-import sys
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 from types import SimpleNamespace
 
 REPO = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(REPO / "python"))
-sys.path.insert(0, str(REPO / "bench"))
-sys.path.insert(0, str(REPO / "tests" / "python"))
+# bedload and hard_cases: run as PYTHONPATH=python:tests/python /usr/bin/python3
+# bench/contact_solve.py from the clone's top folder (or after pip install -e ., with
+# PYTHONPATH=tests/python); accuracy_cost.py: bench/ is the script's folder
 
 import accuracy_cost as ac  # noqa: E402
 import hard_cases  # noqa: E402

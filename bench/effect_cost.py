@@ -10,18 +10,17 @@ same grains: its cheapest neighbor list (pair_style zero: a half list, newton on
 same cutoff and skin) and its own granular pair style (gran/hooke), and the neighbor
 skin swept from 0.5 to 2 d for pair zero and the full model.
 
-Usage: /usr/bin/python3 bench/effect_cost.py [grains] [steps] [--only floor,full]
+Usage: PYTHONPATH=python /usr/bin/python3 bench/effect_cost.py [grains] [steps] [--only floor,full]
 """
 
 import argparse
 import re
 import subprocess
-import sys
 import tempfile
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(REPO / "bench"))
+# scene.py: bench/ is the script's folder, first on sys.path
 import scene  # noqa: E402
 
 LMP = REPO / "build" / "lmp_bedload"

@@ -11,7 +11,7 @@ pair granular: hertz/material with tsuji damping at the same normal restitution
 the Hertz contact time at an impact speed of 100 cm/s. Times are LAMMPS's loop times of
 the statistics run on one rank, measured one after another in one invocation.
 
-Usage: /usr/bin/python3 bench/granular_cost.py [--time 5] [--glass-time 0.2]
+Usage: PYTHONPATH=python /usr/bin/python3 bench/granular_cost.py [--time 5] [--glass-time 0.2]
        [--out bench/results/granular]
 """
 
@@ -19,13 +19,13 @@ import argparse
 import json
 import math
 import re
-import sys
 from pathlib import Path
 
 import numpy as np
 
 REPO = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(REPO / "python"))
+# bedload from python/: run as PYTHONPATH=python /usr/bin/python3 bench/granular_cost.py
+# from the clone's top folder, or after pip install -e . (README, The main job)
 
 from bedload import model, runner, stats  # noqa: E402
 

@@ -9,7 +9,7 @@ baseline measured in the same invocation, and each case is run `--repeat` times,
 fastest kept). Memory: LAMMPS's 'Per MPI rank memory allocation' (it includes the
 BEDLOAD styles' per-atom arrays, through their memory_usage()).
 
-Usage: /usr/bin/python3 bench/scaling.py [--sizes 1e3 1e4 1e5 1e6] [--repeat 2]
+Usage: PYTHONPATH=python /usr/bin/python3 bench/scaling.py [--sizes 1e3 1e4 1e5 1e6] [--repeat 2]
        [--out bench/results/scaling]
 """
 
@@ -17,13 +17,12 @@ import argparse
 import json
 import re
 import subprocess
-import sys
 import tempfile
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(REPO / "bench"))
-sys.path.insert(0, str(REPO / "python"))
+# bedload from python/: run as PYTHONPATH=python /usr/bin/python3 bench/scaling.py
+# from the clone's top folder, or after pip install -e .; scene.py: bench/ is the script's folder
 import scene  # noqa: E402
 from bedload import runner  # noqa: E402
 

@@ -1,5 +1,5 @@
 """The benchmark scene shared by bench/effect_cost.py and bench/scaling.py: N grains of
-MODEL.md section 5 saltating over the regular bed in the log-law flow of Table 1 run 1,
+doc/model.md, section 5 saltating over the regular bed in the log-law flow of Table 1 run 1,
 started on a square lattice of spacing 1.5 d in four rows from 1 d above the bed plane
 with the local flow velocity, in a periodic 2d slice whose length grows with N (so the
 density, not the box, is fixed)."""

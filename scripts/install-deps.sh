@@ -1,47 +1,46 @@
 #!/usr/bin/env bash
-# Installs the Debian 12 packages BEDLOAD needs and fetches Debian's LAMMPS source package
-# (for the headers liblammps-dev leaves out, and for the PLUGIN build). Idempotent: a
-# package already installed, or a source tree already unpacked, is not fetched again.
-# Root is needed only for apt-get; run as a user it uses sudo for that step alone.
+# Installs the Debian packages BEDLOAD needs, then fetches Debian's LAMMPS source package
+# matching the installed liblammps (for the headers liblammps-dev leaves out) into the
+# BEDLOAD cache (scripts/lammps-source.sh; no root, /etc/apt untouched) and prints its path.
+#
+# apt-get runs only when a package is missing, as root or through sudo; nothing is written
+# to /etc/apt. On a system without apt, or without the right to install, it says what is
+# missing: build against your own LAMMPS instead (README, "Build against your own LAMMPS").
 set -euo pipefail
-here=$(cd "$(dirname "$0")/.." && pwd)
-third="$here/third_party"
+here=$(cd "$(dirname "$0")" && pwd)
+# shellcheck source=scripts/lib.sh
+. "$here/lib.sh"
 
 packages=(lammps liblammps-dev python3-lammps libeigen3-dev openmpi-bin libopenmpi-dev
   cmake g++ make libgtest-dev python3-numpy python3-scipy python3-matplotlib python3-pytest
-  python3-pytest-timeout python3-mpi4py dpkg-dev xz-utils)
+  python3-pytest-timeout python3-mpi4py python3-setuptools python3-venv python3-pip python3-wheel
+  dpkg-dev xz-utils)
 
-SUDO=""
-if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+command -v dpkg-query >/dev/null ||
+  die "not a Debian system (no dpkg-query). BEDLOAD needs: a LAMMPS with PLUGIN (or its source
+tree), CMake >= 3.16, a C++17 compiler, MPI, Eigen 3; see README, 'Build against your own LAMMPS'"
 
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
 
-srclist=/etc/apt/sources.list.d/bedload-src.sources
-need_update=0
-if [ ! -f "$srclist" ]; then
-  $SUDO tee "$srclist" >/dev/null <<'SRC'
-Types: deb-src
-URIs: http://deb.debian.org/debian
-Suites: bookworm
-Components: main
-Signed-By: /usr/share/keyrings/debian-archive-keyring.gpg
-SRC
-  need_update=1
-fi
-if [ ${#missing[@]} -gt 0 ] || [ $need_update -eq 1 ]; then
-  $SUDO apt-get update -qq
-fi
 if [ ${#missing[@]} -gt 0 ]; then
-  echo "install-deps: installing ${missing[*]}"
-  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq "${missing[@]}" >/dev/null
+  command -v apt-get >/dev/null || die "missing ${missing[*]}, and there is no apt-get to install them"
+  SUDO=()
+  if [ "$(id -u)" -ne 0 ]; then
+    command -v sudo >/dev/null ||
+      die "missing ${missing[*]}: run as root (or with sudo):
+  apt-get update && apt-get install ${missing[*]}"
+    SUDO=(sudo)
+  fi
+  echo "install-deps: installing ${missing[*]}" >&2
+  "${SUDO[@]}" apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive "${SUDO[@]}" apt-get install -y -qq "${missing[@]}" >/dev/null
 fi
 
-# Debian's LAMMPS source, the version that matches liblammps (29Sep2021, update 2).
-mkdir -p "$third"
-if ! ls -d "$third"/lammps-2*/src >/dev/null 2>&1; then
-  (cd "$third" && apt-get source -qq lammps >/dev/null)
-fi
-ls -d "$third"/lammps-2*/ | head -n 1
+# earlier versions of this script left a deb-src entry behind; it is not needed any more
+old_entry=/etc/apt/sources.list.d/bedload-src.sources
+[ ! -f "$old_entry" ] || echo "install-deps: $old_entry (written by an earlier BEDLOAD) is no longer used; remove it with: sudo rm $old_entry" >&2
+
+"$here/lammps-source.sh" installed

@@ -11,11 +11,15 @@ registered across LAMMPS's ``clear`` command when this module was imported befor
 the first LAMMPS instance was created (see README: "Styles and clear").
 """
 
+# the package version (pyproject.toml reads it here); equal to CMakeLists.txt's
+# project(BEDLOAD VERSION ...), which tests/python/test_package.py checks
+__version__ = "0.1"
+
 from ._library import (clear_hook_count, library_path, load_library, lammps, register,
                        style_count)
 
-__all__ = ["clear_hook_count", "library_path", "load_library", "lammps", "register",
-           "style_count"]
+__all__ = ["__version__", "clear_hook_count", "library_path", "load_library", "lammps",
+           "register", "style_count"]
 
 # libbedload.so goes first into the process, ahead of liblammps, so that its
 # Input::clear() takes the place of LAMMPS's own (it re-registers the styles).

@@ -1,28 +1,23 @@
 """Loading libbedload.so and registering its styles in a lammps.lammps() instance."""
 
 import ctypes
-import os
-from pathlib import Path
 
-_REPO = Path(__file__).resolve().parents[2]
+from . import paths
+
 _library = None
 
 
 def library_path():
-    """Path of libbedload.so: $BEDLOAD_LIBRARY, else <repo>/build/libbedload.so."""
-    env = os.environ.get("BEDLOAD_LIBRARY")
-    if env:
-        return Path(env)
-    return _REPO / "build" / "libbedload.so"
+    """Path of libbedload.so: $BEDLOAD_LIBRARY, else $BEDLOAD_BUILD/libbedload.so
+    (bedload.paths)."""
+    return paths.built("library")
 
 
 def load_library():
     """Load libbedload.so once, with RTLD_GLOBAL, and return the ctypes handle."""
     global _library
     if _library is None:
-        path = library_path()
-        if not path.is_file():
-            raise OSError(f"bedload: {path} not found; build it first (./bedload.sh build)")
+        path = paths.require("library")    # PathError, an OSError, naming the setting
         lib = ctypes.CDLL(str(path), mode=ctypes.RTLD_GLOBAL)
         lib.bedload_register.argtypes = [ctypes.c_void_p]
         lib.bedload_register.restype = ctypes.c_int

@@ -1,4 +1,4 @@
-"""The physical constants and closed forms of MODEL.md, for the pipeline and the report.
+"""The physical constants and closed forms of doc/model.md, for the pipeline and the report.
 
 The numbers come from potentials/bedload_reference.cgs (the file the input scripts
 include), so Python and LAMMPS read one source. CGS units throughout.
@@ -9,14 +9,16 @@ import re
 from dataclasses import dataclass
 from pathlib import Path
 
-REPO = Path(__file__).resolve().parents[2]
-REFERENCE = REPO / "potentials" / "bedload_reference.cgs"
+from . import paths
+
 RUNS = (1, 2, 3, 4, 5)
 A3 = math.pi / 6.0    # volume shape factor of a sphere
 
 
-def read_reference(path=REFERENCE):
-    """The numeric `variable bl_* equal <number>` definitions of the reference file."""
+def read_reference(path=None):
+    """The numeric `variable bl_* equal <number>` definitions of the reference file
+    (default: potentials/bedload_reference.cgs of bedload.paths.root())."""
+    path = paths.reference() if path is None else path
     values = {}
     pattern = re.compile(r"^variable\s+(bl_\w+)\s+equal\s+([-+0-9.eE]+)\s*(#.*)?$")
     for line in Path(path).read_text().splitlines():
@@ -28,7 +30,7 @@ def read_reference(path=REFERENCE):
 
 @dataclass(frozen=True)
 class Case:
-    """One Table 1 run with the material of MODEL.md section 5."""
+    """One Table 1 run with the material of doc/model.md, section 5."""
     run: int
     d: float            # grain diameter (cm)
     s: float            # sigma/rho
@@ -43,7 +45,8 @@ class Case:
 
     @property
     def taustar_computed(self):
-        """u*^2 / ((s - 1) g d): 1-4 % above the table's label (MODEL.md section 5)."""
+        """u*^2 / ((s - 1) g d): 2.5-7.3 % above the table's label, run 2 the most
+        (doc/model.md, section 5)."""
         return self.ustar ** 2 / ((self.s - 1.0) * self.g * self.d)
 
     @property

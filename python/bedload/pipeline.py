@@ -1,9 +1,9 @@
 """The main job: the five Table 1 runs, single and multi, by the two-stage method of
-MODEL.md section 4, from the LAMMPS input script examples/bedload/in.bedload.
+doc/model.md, section 4, from the LAMMPS input script examples/bedload/in.bedload.
 
-    /usr/bin/python3 -m bedload.pipeline                 # all five runs, default settings
-    /usr/bin/python3 -m bedload.pipeline --quick --runs 3
-    /usr/bin/python3 -m bedload.pipeline --grains 5000 --out big
+    bedload run                          # all five runs, default settings
+    bedload run --quick --runs 3         # or: python3 -m bedload run ...
+    bedload run --grains 5000 --out big
 
 For each run: stage 1 (single: non-interacting grains over the rough bed) gives p(y),
 u_p(y) and the mean grain velocity u_p; the MPM rate and u_p give the grains per unit bed
@@ -15,7 +15,7 @@ p(y) and u_p(y) unchanged between blocks. Jobs run side by side, one per core; a
 progress line shows each one. The report (report.md, figures/) follows.
 """
 
-import argparse
+import ast
 import gzip
 import shutil
 import math
@@ -25,14 +25,13 @@ import sys
 import threading
 import time
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import asdict, dataclass, replace
+from dataclasses import asdict, dataclass, fields, replace
 from pathlib import Path
 
 import numpy as np
 
-from . import model, runner, stats
+from . import model, paths, runner, stats
 
-SCRIPT = model.REPO / "examples" / "bedload" / "in.bedload"
 SAMPLE_EVERY = 10    # steps between samples of fix ave/chunk (in.bedload)
 
 
@@ -61,6 +60,50 @@ QUICK = Settings(single_grains=60, single_length=100, grains=120, block=0.5, blo
 
 def stage_dir(out, run, mode):
     return Path(out) / f"run{run}" / mode
+
+
+def write_settings(out, settings):
+    """out/settings.txt: one `name value` line per field of `settings`."""
+    path = Path(out) / "settings.txt"
+    path.write_text("\n".join(f"{k} {v}" for k, v in asdict(settings).items()) + "\n")
+    return path
+
+
+def read_settings(out):
+    """The Settings that write_settings wrote to out/settings.txt."""
+    path = Path(out) / "settings.txt"
+    if not path.is_file():
+        raise paths.PathError(f"bedload: {path} not found: no main job ran there "
+                              f"(bedload run --out {out})")
+    kinds = {f.name: f.type for f in fields(Settings)}
+    values = {}
+    for line in path.read_text().splitlines():
+        key, _, text = line.partition(" ")
+        if key in kinds:
+            kind = kinds[key]
+            values[key] = (tuple(ast.literal_eval(text)) if kind is tuple else
+                           text if kind is str else kind(text))
+    return Settings(**values)
+
+
+def stage_summary(directory):
+    """summary.txt of a finished stage, with the job's wall_seconds when recorded."""
+    directory = Path(directory)
+    summary = stats.read_summary(directory / "summary.txt")
+    wall_seconds = directory / "wall_seconds.txt"
+    if wall_seconds.exists():
+        summary["wall_seconds"] = float(wall_seconds.read_text())
+    return summary
+
+
+def read_results(out, runs):
+    """{run: {mode: summary}} of the stages finished in `out`, as run_all returns them."""
+    results = {}
+    for run in runs:
+        folders = {mode: stage_dir(out, run, mode) for mode in ("single", "multi")}
+        results[run] = {mode: stage_summary(folder) for mode, folder in folders.items()
+                        if (folder / "summary.txt").exists()}
+    return results
 
 
 def steps_of(case, settings):
@@ -252,12 +295,13 @@ def compress(path):
 
 def run_job(job, settings, progress):
     job.directory.mkdir(parents=True, exist_ok=True)
-    args = runner.command(settings.runner, SCRIPT, variables=job.variables,
+    script = paths.main_script()
+    args = runner.command(settings.runner, script, variables=job.variables,
                           extra_args=("-log", str(job.directory / "log.lammps"), "-screen",
                                       "none"))
     job.started = time.time()
     progress.add(job)
-    proc = subprocess.run(args, cwd=SCRIPT.parent, env=runner.mpi_environment(),
+    proc = subprocess.run(args, cwd=script.parent, env=runner.mpi_environment(),
                           stdin=subprocess.DEVNULL, capture_output=True, text=True)
     job.finished = time.time()
     if proc.returncode != 0:
@@ -319,8 +363,7 @@ def run_all(settings, out, stream=sys.stderr, progress_every=10.0):
     """Both stages of every run in settings.runs; returns {run: {mode: summary}}."""
     out = Path(out).resolve()    # LAMMPS runs in the script's folder: absolute paths
     out.mkdir(parents=True, exist_ok=True)
-    (out / "settings.txt").write_text(
-        "\n".join(f"{k} {v}" for k, v in asdict(settings).items()) + "\n")
+    write_settings(out, settings)
     workers = settings.jobs or os.cpu_count() or 1
     results = {run: {} for run in settings.runs}
     with Progress(stream, progress_every) as progress, ThreadPoolExecutor(workers) as pool:
@@ -339,9 +382,8 @@ def run_all(settings, out, stream=sys.stderr, progress_every=10.0):
     return results
 
 
-def parse_args(argv):
-    parser = argparse.ArgumentParser(prog="python3 -m bedload.pipeline",
-                                     description=__doc__.split("\n\n")[0])
+def add_arguments(parser):
+    """The main job's options (bedload run)."""
     parser.add_argument("--quick", action="store_true",
                         help="small, short settings for tests (about a minute for all runs)")
     parser.add_argument("--runs", type=int, nargs="+", choices=model.RUNS,
@@ -356,32 +398,43 @@ def parse_args(argv):
     parser.add_argument("--runner", choices=runner.RUNNERS, help="how LAMMPS is run")
     parser.add_argument("--out", default="results", help="output folder (default results)")
     parser.add_argument("--no-report", action="store_true", help="skip report and figures")
-    args = parser.parse_args(argv)
+    return parser
+
+
+def settings_of(args):
+    """The Settings that the options of add_arguments ask for."""
     settings = QUICK if args.quick else Settings()
     changes = {"runs": tuple(args.runs) if args.runs else None, "grains": args.grains,
                "single_grains": args.single_grains, "blocks": args.blocks,
                "block": args.block, "tolerance": args.tolerance, "dt_factor": args.dt_factor,
                "jobs": args.jobs, "runner": args.runner}
-    settings = replace(settings, **{k: v for k, v in changes.items() if v is not None})
-    return settings, args
+    return replace(settings, **{k: v for k, v in changes.items() if v is not None})
 
 
-def main(argv=None):
-    settings, args = parse_args(sys.argv[1:] if argv is None else argv)
-    if not runner.available(settings.runner):
-        sys.exit(f"bedload.pipeline: runner {settings.runner} is not built (./bedload.sh build)")
+def main_job(settings, out, write_report=True):
+    """Both stages of the runs, then the report: what `bedload run` does."""
+    try:
+        runner.require(settings.runner)
+    except paths.PathError as error:
+        sys.exit(f"{error} (runner {settings.runner})")
     t0 = time.time()
-    results = run_all(settings, args.out)
+    results = run_all(settings, out)
     print(f"BEDLOAD main job: {2 * len(settings.runs)} stages in "
           f"{format_seconds(time.time() - t0)} (m:ss) with {settings.jobs or os.cpu_count()} "
           f"jobs at a time")
-    if not args.no_report:
+    if write_report:
         from . import report
-        path = report.write_report(args.out, settings, results)
+        path = report.write_report(out, settings, results)
         print(f"BEDLOAD report: {path}")
         report.print_table(results, settings)
     return results
 
 
+def main(argv=None):
+    """python3 -m bedload.pipeline [options]: the same as bedload run [options]."""
+    from .cli import main as cli_main
+    return cli_main(["run", *(sys.argv[1:] if argv is None else argv)])
+
+
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

@@ -1,4 +1,4 @@
-"""Figures of the main job (MODEL.md section 6), matplotlib's Figure API, PNG files.
+"""Figures of the main job (doc/model.md, section 6), matplotlib's Figure API, PNG files.
 
 Every figure has one column per Table 1 run and draws the single and multi stages of
 that run side by side (same axes, two lines). Inputs are the `RunStatistics` objects of

@@ -7,13 +7,15 @@ figures, from the files the two stages wrote (bedload.pipeline).
 """
 
 import os
+import re
+import subprocess
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
-from . import model, plots, stats
-from .pipeline import stage_dir
+from . import __version__, model, paths, plots, stats
+from .pipeline import stage_dir, stage_summary
 
 HOP_SCALE = {"hop_length": lambda st: st.case.d, "hop_height": lambda st: st.case.d}
 
@@ -64,10 +66,7 @@ class RunStatistics:
 
 def collect_mode(directory):
     directory = Path(directory)
-    summary = stats.read_summary(directory / "summary.txt")
-    wall_seconds = directory / "wall_seconds.txt"
-    if wall_seconds.exists():
-        summary["wall_seconds"] = float(wall_seconds.read_text())
+    summary = stage_summary(directory)
     profile = stats.online_profile(directory / "profile.txt")
     profile_offline = stats.offline_profile(directory / "grains.dump.gz", profile.edges,
                                             first_step=profile.first_sample_step)
@@ -124,6 +123,57 @@ def table_rows(runs):
             row[f"{mode} agreement"] = data.agreement()
         rows.append(row)
     return rows
+
+
+def lammps_version(log):
+    """The version in a LAMMPS log's first line, "LAMMPS (29 Sep 2021 - Update 2)" ->
+    "29 Sep 2021 - Update 2"; None when the file is missing or does not start so."""
+    try:
+        with open(log, errors="replace") as stream:
+            first = stream.readline()
+    except OSError:
+        return None
+    match = re.match(r"LAMMPS \((.+)\)\s*$", first)
+    return match.group(1) if match else None
+
+
+def git_commit(folder=None):
+    """`git describe --always --dirty` of the source tree (bedload.paths.root()), or
+    "unknown" outside a git clone or without git."""
+    try:
+        folder = paths.root() if folder is None else folder
+        proc = subprocess.run(["git", "-C", str(folder), "describe", "--always", "--dirty"],
+                              capture_output=True, text=True, timeout=30,
+                              stdin=subprocess.DEVNULL)
+    except (OSError, subprocess.SubprocessError):    # PathError is an OSError
+        return "unknown"
+    return proc.stdout.strip() if proc.returncode == 0 and proc.stdout.strip() else "unknown"
+
+
+def first_log(out, runs):
+    """log.lammps of the first stage found in `out` (None if there is none)."""
+    for run in runs:
+        for mode in plots.MODES:
+            log = stage_dir(out, run, mode) / "log.lammps"
+            if log.is_file():
+                return log
+    return None
+
+
+def preamble(settings, log=None, commit=None):
+    """The report's first lines: title; versions of BEDLOAD, of its git commit
+    (git_commit() unless given) and of the LAMMPS that wrote `log`; method and settings."""
+    commit = git_commit() if commit is None else commit
+    lammps = lammps_version(log) if log is not None else None
+    return [
+        "# BEDLOAD main job: the five Table 1 runs, single and multi",
+        "",
+        f"BEDLOAD {__version__} (git {commit}) on LAMMPS ({lammps or 'version unknown'}).",
+        "",
+        "Two-stage method of doc/model.md, section 4 (examples/bedload/in.bedload, "
+        "python/bedload/pipeline.py). Settings: " +
+        ", ".join(f"{k} = {v}" for k, v in vars(settings).items()) + ".",
+    ]
 
 
 def _markdown_table(header, body):
@@ -203,16 +253,12 @@ def write_report(out, settings, results=None):
                 str(row["run"]), m, f"{a['pdf_l1']:.4f}", f"{a.get('pdf_l1_sampling', np.nan):.4f}",
                 f"{a['wall_l1_max']:.1e}",
                 f"{a['collision_l1']:.1e}" if "collision_l1" in a else "-"])
-    text = [
-        "# BEDLOAD main job: the five Table 1 runs, single and multi",
-        "",
-        "Two-stage method of MODEL.md section 4 (examples/bedload/in.bedload, "
-        "python/bedload/pipeline.py). Settings: " +
-        ", ".join(f"{k} = {v}" for k, v in vars(settings).items()) + ".",
+    text = preamble(settings, first_log(out, settings.runs)) + [
         "",
         "u* is the input of every run (Table 1); tau* is the run's label. The MPM and Wong & "
         "Parker rates, and so the grain count N, use tau* computed from u* "
-        "(u*^2/((s-1) g d), 1-4% above the label); Eq. 7's step uses the label.",
+        "(u*^2/((s-1) g d), 2.5-7.3% above the label: run 2 7.3%, the others 2.5-3.5%); "
+        "Eq. 7's step uses the label.",
         "",
         "## Per-run figures",
         "",

@@ -13,39 +13,58 @@ import shutil
 import subprocess
 from pathlib import Path
 
-REPO = Path(__file__).resolve().parents[2]
-BUILD = Path(os.environ.get("BEDLOAD_BUILD", REPO / "build"))
+from . import paths
+
 RUNNERS = ("lmp_bedload", "plugin", "intree")
+NEEDS = {"lmp_bedload": ("lmp_bedload",), "plugin": ("plugin_lmp", "plugin"),
+         "intree": ("intree_lmp",)}    # the built files (bedload.paths.BUILT) of each runner
+
+
+def __getattr__(name):
+    # runner.REPO: the source tree (bedload.paths.root()), resolved when asked for
+    if name == "REPO":
+        return paths.root()
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def lmp_bedload_path():
-    return Path(os.environ.get("BEDLOAD_LMP", BUILD / "lmp_bedload"))
+    return paths.built("lmp_bedload")
 
 
 def plugin_path():
-    return Path(os.environ.get("BEDLOAD_PLUGIN", BUILD / "bedloadplugin.so"))
+    return paths.built("plugin")
 
 
 def plugin_lmp_path():
-    """The LAMMPS with PLUGIN built by scripts/build-lammps-plugin.sh."""
-    return Path(os.environ.get("BEDLOAD_PLUGIN_LMP",
-                               REPO / "third_party" / "lammps-plugin-build" / "lmp"))
+    """The LAMMPS with PLUGIN built by scripts/build-lammps.sh plugin."""
+    return paths.built("plugin_lmp")
 
 
 def intree_lmp_path():
-    """The LAMMPS with the styles in-tree built by scripts/build-lammps-intree.sh."""
-    return Path(os.environ.get("BEDLOAD_INTREE_LMP",
-                               REPO / "third_party" / "lammps-intree-build" / "lmp"))
+    """The LAMMPS with the styles in-tree built by scripts/build-lammps.sh intree."""
+    return paths.built("intree_lmp")
+
+
+def _needs(runner):
+    try:
+        return NEEDS[runner]
+    except KeyError:
+        raise ValueError(f"unknown runner {runner!r}; valid: {RUNNERS}") from None
 
 
 def available(runner):
-    if runner == "lmp_bedload":
-        return lmp_bedload_path().is_file()
-    if runner == "plugin":
-        return plugin_lmp_path().is_file() and plugin_path().is_file()
-    if runner == "intree":
-        return intree_lmp_path().is_file()
-    raise ValueError(f"unknown runner {runner!r}; valid: {RUNNERS}")
+    """Whether every file `runner` needs is built (and where the settings say)."""
+    try:
+        require(runner)
+    except paths.PathError:
+        return False
+    return True
+
+
+def require(runner):
+    """Raise bedload.paths.PathError, naming the setting, when `runner` is not built."""
+    for name in _needs(runner):
+        paths.require(name)
 
 
 def mpi_environment():

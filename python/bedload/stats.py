@@ -1,4 +1,4 @@
-"""Statistics of a BEDLOAD run, online and offline (MODEL.md section 6).
+"""Statistics of a BEDLOAD run, online and offline (doc/model.md, section 6).
 
 Online: what the styles and LAMMPS's averaging fixes wrote while running (fix ave/chunk
 profile of p(y), u_p(y), v_p(y); fix bedload/wall's histogram array; fix

@@ -17,6 +17,7 @@
 #include "utils.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 
 using namespace LAMMPS_NS;
@@ -137,6 +138,11 @@ void FixBedloadCollisions::record(int a, int b, double tau, const Vec3 &n, const
   // contact point: grain b's centre at contact, plus r_b along the normal towards a
   Vec3 point;
   for (int k = 0; k < 3; k++) point[k] = x[b][k] - back * v[b][k] + atom->radius[b] * n[k];
+  // into the box along periodic directions: b may be a ghost image, and when a grain that
+  // left the box is wrapped depends on the neighbor settings (and their LAMMPS defaults)
+  for (int k = 0; k < 3; k++)
+    if (domain->periodicity[k])
+      point[k] -= std::floor((point[k] - domain->boxlo[k]) / domain->prd[k]) * domain->prd[k];
   recorded += 1.0;
   if (point[1] >= ylo && point[1] < yhi) {
     const int bin = std::min(nbins - 1, static_cast<int>((point[1] - ylo) / (yhi - ylo) * nbins));

@@ -9,13 +9,13 @@
 ------------------------------------------------------------------------- */
 
 BEDLOAD_FIX("bedload/drag", FixBedloadDrag,
-            "fluid drag, added mass, submerged weight and mean flow (MODEL.md Eq. 1)")
+            "fluid drag, added mass, submerged weight and mean flow (doc/model.md, Eq. 1)")
 BEDLOAD_FIX("bedload/wall", FixBedloadWall,
             "rough bed of fixed grains with the rebound matrix of Eq. 3, rest/rolling, hop "
-            "statistics (MODEL.md section 2)")
+            "statistics (doc/model.md, section 2)")
 BEDLOAD_FIX("bedload/collisions", FixBedloadCollisions,
             "grain-grain collision statistics: per-atom counts, collision height PDF, events")
 BEDLOAD_FIX("bedload/converge", FixBedloadConverge,
             "block-by-block convergence of binned running statistics, optional stop")
 BEDLOAD_PAIR("bedload/restitution", PairBedloadRestitution,
-             "hard-sphere grain-grain collisions with restitution e_p, f_p (MODEL.md Eqs. 4-6)")
+             "hard-sphere grain-grain collisions with restitution e_p, f_p (doc/model.md Eqs. 4-6)")

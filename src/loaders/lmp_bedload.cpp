@@ -1,10 +1,13 @@
 /* ----------------------------------------------------------------------
    lmp_bedload: LAMMPS with the BEDLOAD styles registered.
 
-   The main program of LAMMPS 29Sep2021 (src/main.cpp) with one line more:
-   the styles are registered before the input is read. Command-line flags,
-   output and parallel runs (mpirun -np N lmp_bedload -in in.x) are those of
-   lmp. The styles stay registered across `clear` (bedload_clear_hook.cpp).
+   The main program of LAMMPS 29Sep2021 (src/main.cpp), linked to
+   libbedload.so ahead of liblammps. The styles are registered by
+   libbedload's LAMMPS::post_create() hook (bedload_hooks.cpp) inside
+   `new LAMMPS`, before the command line's -restart2data or -pk run and
+   again after `clear`; its LAMMPS::help() hook lists them under -h. So all
+   command-line flags, output and parallel runs (mpirun -np N lmp_bedload
+   -in in.x) are those of lmp.
 ------------------------------------------------------------------------- */
 
 #include "bedload_register.h"
@@ -29,6 +32,8 @@ namespace {
 void run(int argc, char **argv, MPI_Comm comm)
 {
   auto *lammps = new LAMMPS(argc, argv, comm);
+  // The hook has registered already; this call is what keeps libbedload.so linked in
+  // (and loaded before liblammps) even where the linker drops unused libraries.
   BEDLOAD::register_styles(lammps);
   lammps->input->file();
   delete lammps;

@@ -5,19 +5,16 @@ tests that need MPI ranks, error exits or the plugin run scripts through bedload
 """
 
 import os
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
 
-REPO = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(REPO / "python"))
+import bedload  # (must come before lammps: the clear hook); python/ is on pytest.ini's pythonpath
+from bedload import paths, runner
 
-import bedload  # noqa: E402  (must come before lammps: the clear hook)
-from bedload import runner  # noqa: E402
+REPO = paths.root()    # the source tree: BEDLOAD_ROOT, else this clone
 
-# reference material, CGS (MODEL.md section 5)
+# reference material, CGS (doc/model.md, section 5)
 D = 0.5            # grain diameter (cm)
 SIGMA_REL = 2.60   # sigma / rho
 RHO = 1.0          # g/cm^3
@@ -102,6 +99,7 @@ class Scene(LammpsScene):
         zlo, zhi = (-0.5 * diameter, 0.5 * diameter) if dimension == 2 else (0.0, box[1])
         commands = [
             "units cgs", f"dimension {dimension}", "boundary p p p", "atom_style sphere",
+            "neigh_modify delay 0 every 1 check yes",
             "atom_modify map array",
             f"region box block {box[0]} {box[1]} {box[2]} {box[3]} {zlo} {zhi}",
             "create_box 1 box",

@@ -1,4 +1,4 @@
-"""fix bedload/drag against analytic answers of MODEL.md Eq. 1-2, run through real LAMMPS."""
+"""fix bedload/drag against analytic answers of doc/model.md, Eq. 1-2, run through real LAMMPS."""
 
 import math
 

@@ -14,6 +14,7 @@ HEADER = """units cgs
 dimension {dim}
 boundary p p p
 atom_style {style}
+neigh_modify delay 0 every 1 check yes
 atom_modify map array
 region box block 0 20 0 20 {zlo} {zhi}
 create_box 1 box
@@ -95,6 +96,7 @@ units cgs
 dimension 2
 boundary p p p
 atom_style sphere
+neigh_modify delay 0 every 1 check yes
 atom_modify map array
 comm_modify cutoff 1.0
 read_data grains.data
@@ -160,6 +162,7 @@ def test_every_build_gives_the_same_results_as_lmp_bedload(tmp_path, other):
 RESTART = SCENE.replace("run ${nsteps}", "run 200\nwrite_restart half.restart\nrun 200")
 CONTINUED = """units cgs
 read_restart half.restart
+neigh_modify delay 0 every 1 check yes
 comm_modify cutoff 1.0
 fix fluid all bedload/drag fluid 1.0 0.01 addedmass 0.5 weight 980 0 -1 0 &
     flow log 13.6 0.4 0.5 0.0
@@ -187,6 +190,7 @@ def test_restarted_run_equals_uninterrupted_run(tmp_path):
 
 CLEAR = """units cgs
 atom_style sphere
+neigh_modify delay 0 every 1 check yes
 region box block 0 10 0 10 0 10
 create_box 1 box
 fix f all nve

@@ -13,6 +13,7 @@ SCRIPT = """units cgs
 dimension 2
 boundary p p p
 atom_style sphere
+neigh_modify delay 0 every 1 check yes
 atom_modify map array
 read_data grains.data
 dump txt all custom 10 out.dump id type x y vx vy

@@ -101,7 +101,7 @@ def test_multi_stage_conserves_the_grains_it_was_given(run3):
     placed = int(header.split()[0])
     counts = {frame.natoms for frame in DumpFile(multi_dir / "grains.dump.gz")}
     assert counts == {placed} and st.modes["multi"].summary["grains"] == placed
-    # N = n L W from the single stage's mean velocity and the MPM rate (MODEL.md 4)
+    # N = n L W from the single stage's mean velocity and the MPM rate (doc/model.md, section 4)
     case = model.case(3)
     u_mean = st.modes["single"].summary["u_mean"]
     n, length = model.control_volume(case, u_mean, QUICK.grains)
@@ -292,6 +292,7 @@ CONVERGE_SCENE = """units cgs
 dimension 2
 boundary p f p
 atom_style sphere
+neigh_modify delay 0 every 1 check yes
 region box block 0 10 0 10 -0.25 0.25
 create_box 1 box
 create_atoms 1 single 5 5 0

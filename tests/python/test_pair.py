@@ -300,6 +300,7 @@ PAIR_HEADER = """units cgs
 dimension 2
 boundary p p p
 atom_style {style}
+neigh_modify delay 0 every 1 check yes
 comm_modify vel {vel}
 region box block 0 10 0 10 -0.25 0.25
 create_box 2 box

@@ -29,6 +29,7 @@ class Bed(LammpsScene):
         self.events_path = tmp_path / "events.txt"
         self.lmp = bedload.lammps(cmdargs=["-log", "none", "-screen", "none", "-nocite"])
         commands = ["units cgs", "dimension 2", "boundary p f p", "atom_style sphere",
+                    "neigh_modify delay 0 every 1 check yes",
                     "atom_modify map array",
                     f"region box block 0 {length} -1 {height} -0.25 0.25", "create_box 1 box",
                     "neigh_modify delay 0 every 1 check yes"]
@@ -256,6 +257,7 @@ RANDOM = """units cgs
 dimension 2
 boundary p f p
 atom_style sphere
+neigh_modify delay 0 every 1 check yes
 region box block 0 1000 -2 5 -0.25 0.25
 create_box 1 box
 fix bed all bedload/wall random 4242 diameter 0.5 restitution 0.55 0.4 rest 0.1 bedfile bed.txt
@@ -289,6 +291,7 @@ units cgs
 dimension 2
 boundary p f p
 atom_style sphere
+neigh_modify delay 0 every 1 check yes
 atom_modify map array
 comm_modify cutoff 1.0
 region box block 0 20 -1 10 -0.25 0.25
@@ -331,6 +334,7 @@ def test_one_and_two_ranks_give_the_same_events(tmp_path):
 RESTART_FIRST = MANY.replace("run ${nsteps}", "run 1000\nwrite_restart half.restart\nrun 1000")
 RESTART_SECOND = """units cgs
 read_restart half.restart
+neigh_modify delay 0 every 1 check yes
 comm_modify cutoff 1.0
 fix fluid all bedload/drag fluid 1.0 0.01 weight 980 0 -1 0 flow log 13.6 0.4 0.5 0.0
 fix bed all bedload/wall random 77 diameter 0.5 restitution 0.55 0.4
@@ -364,6 +368,7 @@ WALL_HEADER = """units cgs
 dimension {dim}
 boundary p f p
 atom_style sphere
+neigh_modify delay 0 every 1 check yes
 region box block 0 10 -1 10 -0.25 0.25
 create_box 1 box
 create_atoms 1 single 5 5 0
@@ -420,6 +425,7 @@ def test_flat_bed_works_in_3d(bed, tmp_path):
     lmp.commands_string("""units cgs
 boundary p f p
 atom_style sphere
+neigh_modify delay 0 every 1 check yes
 region box block 0 10 -1 10 0 10
 create_box 1 box
 create_atoms 1 single 5 3 5

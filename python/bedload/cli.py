@@ -1,0 +1,92 @@
+"""The `bedload` command (also `python3 -m bedload`): the main job and its report.
+
+    bedload run [--quick] [--runs 3 5] [--out DIR] ...   the five Table 1 runs and the report
+    bedload report [--out DIR]                            the report again, from DIR's files
+    bedload paths                                         where the files are found
+    bedload --version
+
+Each subcommand takes --root DIR and --build DIR: they set BEDLOAD_ROOT and BEDLOAD_BUILD
+for this command and the LAMMPS jobs it starts (bedload.paths).
+"""
+
+import argparse
+import os
+import sys
+
+from . import __version__
+
+
+def _locations():
+    """Options shared by the subcommands: the settings of bedload.paths."""
+    parser = argparse.ArgumentParser(add_help=False)
+    group = parser.add_argument_group("where the files are (bedload.paths)")
+    group.add_argument("--root", metavar="DIR",
+                       help="source tree with potentials/ and examples/ (sets BEDLOAD_ROOT; "
+                            "default: the clone this package is imported from)")
+    group.add_argument("--build", metavar="DIR",
+                       help="CMake build folder with lmp_bedload and libbedload.so (sets "
+                            "BEDLOAD_BUILD; default: ROOT/build)")
+    return parser
+
+
+def parser():
+    from . import pipeline
+    top = argparse.ArgumentParser(
+        prog="bedload", description="BEDLOAD: Lagrangian bed-load sediment transport for "
+        "LAMMPS. The main job runs the five Table 1 cases and writes the report.")
+    top.add_argument("--version", action="version", version=f"BEDLOAD {__version__}")
+    commands = top.add_subparsers(dest="command", metavar="{run,report,paths}", required=True)
+    locations = _locations()
+    pipeline.add_arguments(commands.add_parser(
+        "run", parents=[locations], help="the main job: Table 1 runs, single and multi, to "
+        "convergence, then the report", description=pipeline.__doc__.split("\n\n")[0]))
+    report = commands.add_parser("report", parents=[locations],
+                                 help="write OUT/report.md again from a finished main job")
+    report.add_argument("--out", default="results",
+                        help="the main job's output folder (default results)")
+    commands.add_parser("paths", parents=[locations],
+                        help="show where the source tree, the build and the runners are")
+    return top
+
+
+def _apply_locations(args):
+    for option, setting in (("root", "BEDLOAD_ROOT"), ("build", "BEDLOAD_BUILD")):
+        value = getattr(args, option, None)
+        if value:
+            os.environ[setting] = os.path.abspath(value)
+
+
+def _run(args):
+    from . import pipeline
+    pipeline.main_job(pipeline.settings_of(args), args.out, write_report=not args.no_report)
+    return 0
+
+
+def _report(args):
+    from . import pipeline, report
+    settings = pipeline.read_settings(args.out)
+    path = report.write_report(args.out, settings)
+    print(f"BEDLOAD report: {path}")
+    report.print_table(pipeline.read_results(args.out, settings.runs), settings)
+    return 0
+
+
+def _paths(args):
+    from . import paths
+    missing = 0
+    for name, path, error, setting in paths.describe():
+        print(f"{name:12s} {path if path is not None else 'MISSING'}  ({setting})")
+        if error:
+            print(f"{'':12s} {error}")
+            missing += 1
+    return 1 if missing else 0
+
+
+def main(argv=None):
+    from .paths import PathError
+    args = parser().parse_args(sys.argv[1:] if argv is None else argv)
+    _apply_locations(args)
+    try:
+        return {"run": _run, "report": _report, "paths": _paths}[args.command](args)
+    except PathError as error:    # a file not where a setting says: the message names it
+        sys.exit(str(error))
