@@ -33,7 +33,7 @@ REPO = Path(__file__).resolve().parents[1]
 # bedload from python/: run as PYTHONPATH=python /usr/bin/python3 bench/accuracy_cost.py
 # from the clone's top folder, or after pip install -e . (README, The main job)
 
-from bedload import model, pipeline, runner, stats  # noqa: E402
+from bedload import model, paths, pipeline, runner, stats  # noqa: E402
 
 FACTORS = (0.125, 0.25, 0.5, 1.0, 2.0, 4.0, 8.0)
 LOOP = re.compile(r"^Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps", re.M)
@@ -56,7 +56,7 @@ def run_multi(case, init, folder, factor, args, seed=0, options=None):
                  "out": folder, "dump_time": args.time, "trace_time": 0.0, "traced": 2,
                  "rounds": 1000, "seed": 20241 + seed}
     variables.update(options or {})
-    runner.run("lmp_bedload", pipeline.SCRIPT, variables=variables, timeout=3600,
+    runner.run("lmp_bedload", paths.main_script(), variables=variables, timeout=3600,
                extra_args=("-log", str(folder / "log.lammps"), "-screen", "none"))
     summary = stats.read_summary(folder / "summary.txt")
     profile = stats.coarsen(stats.online_profile(folder / "profile.txt"), 5)

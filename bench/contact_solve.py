@@ -12,10 +12,11 @@ B. Run 5 multi with 2000 grains at 8x the Eq. 7 step for 20 s, default settings:
 C. Wall-clock cost on the main job's stage-2 start of run 3 (5000 grains): new and old
    scheme alternated, five times each, best of five, loop time of the statistics run
    (1 s after a 1 s spin-up) per particle-step.
+I. Instruction counts of C's start (callgrind, 0.3 s): whole program and pair compute.
 D. A dense case: examples/contacts/in.landing3d (360 grains landing in 3d, 0.5 s), new and
    old scheme: loop time, overlaps at the end, steps over the tolerance.
 
-Usage: PYTHONPATH=python:tests/python /usr/bin/python3 bench/contact_solve.py [--parts A B C D] [--out bench/results/contacts]
+Usage: PYTHONPATH=python:tests/python /usr/bin/python3 bench/contact_solve.py [--parts A B C D I] [--out bench/results/contacts]
 Writes contacts.json and prints one line per measurement (bench/results/contacts.log).
 """
 
@@ -33,7 +34,7 @@ REPO = Path(__file__).resolve().parents[1]
 
 import accuracy_cost as ac  # noqa: E402
 import hard_cases  # noqa: E402
-from bedload import runner  # noqa: E402
+from bedload import paths, runner  # noqa: E402
 
 NEW = {"rounds": 10}    # run_multi's own default is rounds 1000
 OLD = {"rounds": 100, "solve": "no", "rest": 0}
@@ -132,6 +133,43 @@ def cost(out, repeats=5):
     return result
 
 
+def instructions(out):
+    """Instruction counts (valgrind --tool=callgrind, repeatable on a shared machine) of the
+    same start, 0.3 s (420 steps): the whole program and the pair's compute, inclusive."""
+    import subprocess
+    base = out / "run3_cost"
+    case, grains, inits = ac.multi_starts(3, 5000, base, seeds=(0,))
+    counts = {}
+    for label, options in (("new", NEW), ("old", OLD)):
+        folder = base / f"callgrind_{label}"
+        folder.mkdir(parents=True, exist_ok=True)
+        variables = {"bl_run": 3, "mode": "multi", "init": inits[0], "dt_factor": 1.0,
+                     "block": 0.1, "blocks": 1, "spinup": 0.2, "tolerance": 1e-12,
+                     "out": folder, "dump_time": 10.0, "trace_time": 0.0, "traced": 2,
+                     "seed": 20241, **options}
+        profile = folder / "callgrind.out"
+        command = ["valgrind", "--tool=callgrind", f"--callgrind-out-file={profile}"] + \
+            runner.command("lmp_bedload", paths.main_script(), variables=variables,
+                           extra_args=("-log", str(folder / "log.lammps"), "-screen", "none"))
+        subprocess.run(command, cwd=paths.main_script().parent, env=runner.mpi_environment(),
+                       check=True, capture_output=True, timeout=3600)
+        text = subprocess.run(["callgrind_annotate", "--inclusive=yes", str(profile)],
+                              capture_output=True, text=True, check=True).stdout
+        total = re.search(r"^\s*([\d,]+) \(100.0%\)\s+PROGRAM TOTALS", text, re.M).group(1)
+        pair = re.search(r"^\s*([\d,]+) \([\d.]+%\)\s+\S*PairBedloadRestitution::compute",
+                         text, re.M).group(1)
+        counts[label] = {"total": int(total.replace(",", "")), "pair": int(pair.replace(",", ""))}
+    result = {"counts": counts,
+              "total_new_to_old": counts["new"]["total"] / counts["old"]["total"],
+              "pair_new_to_old": counts["new"]["pair"] / counts["old"]["pair"]}
+    print(f"I run 3 stage-2 start, {grains} grains, 420 steps, instructions: whole program "
+          f"new/old = {result['total_new_to_old']:.4f} ({counts['new']['total']:.4g} and "
+          f"{counts['old']['total']:.4g}), pair compute new/old = "
+          f"{result['pair_new_to_old']:.4f} ({counts['new']['pair']:.4g} and "
+          f"{counts['old']['pair']:.4g})", flush=True)
+    return result
+
+
 PAIR_SECTION = re.compile(r"^Pair\s*\|\s*([0-9.eE+-]+)", re.M)
 
 
@@ -184,7 +222,7 @@ def dense(out):
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--parts", nargs="+", default=["A", "B", "C", "D"])
+    parser.add_argument("--parts", nargs="+", default=["A", "B", "C", "D", "I"])
     parser.add_argument("--runs", type=int, nargs="+", default=[1, 3, 5])
     parser.add_argument("--out", default=str(REPO / "bench" / "results" / "contacts"))
     args = parser.parse_args()
@@ -193,6 +231,8 @@ def main():
     results = {}
     if "C" in args.parts:    # timing first, alone on the machine
         results["cost"] = cost(out)
+    if "I" in args.parts:
+        results["instructions"] = instructions(out)
     if "D" in args.parts:
         results["dense"] = dense(out)
     if "A" in args.parts:

@@ -1,7 +1,9 @@
 """The `bedload` command (also `python3 -m bedload`): the main job and its report.
 
     bedload run [--quick] [--runs 3 5] [--out DIR] ...   the five Table 1 runs and the report
+    bedload run --case flume.toml [--seed 7] ...          a flume case (doc/main_job.md)
     bedload report [--out DIR]                            the report again, from DIR's files
+    bedload case [FILE | --run R]                         a case file, checked, every field
     bedload paths                                         where the files are found
     bedload --version
 
@@ -30,12 +32,14 @@ def _locations():
 
 
 def parser():
-    from . import pipeline
+    from . import model, pipeline
     top = argparse.ArgumentParser(
         prog="bedload", description="BEDLOAD: Lagrangian bed-load sediment transport for "
-        "LAMMPS. The main job runs the five Table 1 cases and writes the report.")
+        "LAMMPS. The main job runs the five Table 1 cases (or flume case files) and writes "
+        "the report.")
     top.add_argument("--version", action="version", version=f"BEDLOAD {__version__}")
-    commands = top.add_subparsers(dest="command", metavar="{run,report,paths}", required=True)
+    commands = top.add_subparsers(dest="command", metavar="{run,report,case,paths}",
+                                  required=True)
     locations = _locations()
     pipeline.add_arguments(commands.add_parser(
         "run", parents=[locations], help="the main job: Table 1 runs, single and multi, to "
@@ -44,6 +48,14 @@ def parser():
                                  help="write OUT/report.md again from a finished main job")
     report.add_argument("--out", default="results",
                         help="the main job's output folder (default results)")
+    case = commands.add_parser(
+        "case", parents=[locations], help="print a case file with every field (checked): "
+        "FILE's case, or Table 1 run R", description="Print a flume case as a TOML case file "
+        "for bedload run --case: every field with its meaning and unit, defaults filled in, "
+        "every value checked.")
+    which = case.add_mutually_exclusive_group(required=True)
+    which.add_argument("file", nargs="?", metavar="FILE", help="a case file (.toml or .json)")
+    which.add_argument("--run", type=int, choices=model.RUNS, help="Table 1 run R")
     commands.add_parser("paths", parents=[locations],
                         help="show where the source tree, the build and the runners are")
     return top
@@ -67,7 +79,14 @@ def _report(args):
     settings = pipeline.read_settings(args.out)
     path = report.write_report(args.out, settings)
     print(f"BEDLOAD report: {path}")
-    report.print_table(pipeline.read_results(args.out, settings.runs), settings)
+    report.print_table(pipeline.read_results(args.out, settings), settings)
+    return 0
+
+
+def _case(args):
+    from . import cases, model
+    case = model.case(args.run) if args.run else cases.read_case(args.file)
+    sys.stdout.write(cases.case_text(case))
     return 0
 
 
@@ -83,10 +102,13 @@ def _paths(args):
 
 
 def main(argv=None):
+    from .model import CaseError
     from .paths import PathError
     args = parser().parse_args(sys.argv[1:] if argv is None else argv)
     _apply_locations(args)
     try:
-        return {"run": _run, "report": _report, "paths": _paths}[args.command](args)
+        return {"run": _run, "report": _report, "case": _case, "paths": _paths}[args.command](args)
     except PathError as error:    # a file not where a setting says: the message names it
         sys.exit(str(error))
+    except CaseError as error:    # a case's value: the message names field, value and range
+        sys.exit(f"bedload: {error}")

@@ -10,6 +10,9 @@ Columns come from the ``ITEM: ATOMS`` header of each frame, the atom count may c
 from frame to frame, and each frame's atom block is parsed with one vectorised numpy call.
 A malformed file raises a specific error: DumpHeaderError for an unexpected header line,
 TruncatedDumpError for a frame cut short.
+
+Our own: python3-lammps's lammps.formats reads log and fix ave/chunk files, not dumps, and
+numpy.loadtxt reads one table, not frames with headers between them.
 """
 
 import gzip

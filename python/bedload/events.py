@@ -24,7 +24,10 @@ def _open_text(path):
 
 
 def read_wall_events(path):
-    """(contacts, hops): dicts of numpy arrays keyed by column name (plain or .gz file)."""
+    """(contacts, hops): dicts of numpy arrays keyed by column name (plain or .gz file).
+
+    Our own: numpy.loadtxt reads rows of one kind, and this file interleaves two (contact
+    and hop rows of different widths); each kind is parsed in one vectorised call."""
     rows = {"c": [], "h": []}
     width = {"c": len(CONTACT_COLUMNS), "h": len(HOP_COLUMNS)}
     with _open_text(path) as stream:

@@ -1,20 +1,24 @@
-"""The main job: the five Table 1 runs, single and multi, by the two-stage method of
-doc/model.md, section 4, from the LAMMPS input script examples/bedload/in.bedload.
+"""The main job: the five Table 1 runs (or any flume case), single and multi, by the
+two-stage method of doc/model.md, section 4, from the LAMMPS input script
+examples/bedload/in.bedload.
 
     bedload run                          # all five runs, default settings
     bedload run --quick --runs 3         # or: python3 -m bedload run ...
-    bedload run --grains 5000 --out big
+    bedload run --case flume.toml        # a flume of a case file (bedload.cases)
+    bedload run --grains 5000 --seed 7 --out big
 
-For each run: stage 1 (single: non-interacting grains over the rough bed) gives p(y),
+For each case: stage 1 (single: non-interacting grains over the rough bed) gives p(y),
 u_p(y) and the mean grain velocity u_p; the MPM rate and u_p give the grains per unit bed
 area n = q_B / (A3 d^3 u_p), and the control volume L (whole grain diameters) is chosen so
 that N = n L W (W = d) is closest to the target grain count; stage 2 (multi: all three
 mechanisms) starts from N grains placed by p(y) with velocities from u_p(y), v_p(y).
 Both stages accumulate statistics in blocks and stop when fix bedload/converge finds
 p(y) and u_p(y) unchanged between blocks. Jobs run side by side, one per core; a
-progress line shows each one. The report (report.md, figures/) follows.
+progress display shows each one. The report (report.md, results.csv, results.json,
+figures/) follows.
 """
 
+import argparse
 import ast
 import gzip
 import shutil
@@ -30,14 +34,15 @@ from pathlib import Path
 
 import numpy as np
 
-from . import model, paths, runner, stats
+from . import cases, model, paths, runner, stats
 
 SAMPLE_EVERY = 10    # steps between samples of fix ave/chunk (in.bedload)
 
 
 @dataclass(frozen=True)
 class Settings:
-    runs: tuple = model.RUNS
+    runs: tuple = model.RUNS      # Table 1 runs
+    cases: tuple = ()             # other flume cases (bedload.model.Case), after the runs
     single_grains: int = 2000     # stage 1: non-interacting grains
     single_length: int = 400      # stage 1: periodic length (grain diameters)
     grains: int = 5000            # stage 2: target grain count N (the MPM rate sets L)
@@ -46,10 +51,10 @@ class Settings:
     spinup: float = 1.0           # simulated s before statistics start
     tolerance: float = 0.001      # fix bedload/converge: L1 change of p(y), relative of u_p(y)
     dt_factor: float = 1.0        # time step / Eq. 7 step
-    dump_time: float = 0.1        # s between frames of the full dump
+    dump_time: float = 0.1        # s between frames of the full dump (--dump-interval)
     trace_time: float = 2.0       # s of every-step trace of the first grains
     traced: int = 40
-    seed: int = 20241
+    seed: int = 20241             # stage 1 seed + R, stage 2 seed + 100 R (R: Table 1 run or 0)
     jobs: int = 0                 # simultaneous LAMMPS jobs (0: one per core)
     runner: str = "lmp_bedload"
 
@@ -58,19 +63,52 @@ QUICK = Settings(single_grains=60, single_length=100, grains=120, block=0.5, blo
                  spinup=0.5, tolerance=0.02, dump_time=0.05, trace_time=1.0, traced=12)
 
 
-def stage_dir(out, run, mode):
-    return Path(out) / f"run{run}" / mode
+def job_cases(settings):
+    """The cases a job runs: its Table 1 runs, then its other cases; names are unique."""
+    found = tuple(model.case(run) for run in settings.runs) + tuple(settings.cases)
+    seen = set()
+    for case in found:
+        if case.name in seen:
+            raise model.CaseError(f"two cases of the job are named {case.name!r} "
+                                  f"(each gets the folder OUT/{case.name}); rename one")
+        seen.add(case.name)
+    return found
+
+
+def case_name(case):
+    """The folder name of a case: a Case's name, a Table 1 run number's run<R>, or a name."""
+    if isinstance(case, model.Case):
+        return case.name
+    if isinstance(case, (int, np.integer)) and not isinstance(case, bool):
+        return f"run{int(case)}"
+    return str(case)
+
+
+def stage_dir(out, case, mode):
+    """OUT/NAME/MODE: the folder of one stage (case: a Case, a Table 1 run or a name)."""
+    return Path(out) / case_name(case) / mode
 
 
 def write_settings(out, settings):
-    """out/settings.txt: one `name value` line per field of `settings`."""
-    path = Path(out) / "settings.txt"
-    path.write_text("\n".join(f"{k} {v}" for k, v in asdict(settings).items()) + "\n")
+    """out/settings.txt: one `name value` line per field of `settings` (the cases by name),
+    and every case of the job as out/NAME/case.toml."""
+    out = Path(out)
+    lines = []
+    for key, value in asdict(settings).items():
+        if key == "cases":
+            value = tuple(case.name for case in settings.cases)
+        lines.append(f"{key} {value}")
+    path = out / "settings.txt"
+    path.write_text("\n".join(lines) + "\n")
+    for case in job_cases(settings):
+        (out / case.name).mkdir(parents=True, exist_ok=True)
+        cases.write_case(case, out / case.name / "case.toml")
     return path
 
 
 def read_settings(out):
-    """The Settings that write_settings wrote to out/settings.txt."""
+    """The Settings that write_settings wrote to out/settings.txt (cases from their
+    out/NAME/case.toml)."""
     path = Path(out) / "settings.txt"
     if not path.is_file():
         raise paths.PathError(f"bedload: {path} not found: no main job ran there "
@@ -79,7 +117,10 @@ def read_settings(out):
     values = {}
     for line in path.read_text().splitlines():
         key, _, text = line.partition(" ")
-        if key in kinds:
+        if key == "cases":
+            values[key] = tuple(cases.read_case(Path(out) / name / "case.toml")
+                                for name in ast.literal_eval(text))
+        elif key in kinds:
             kind = kinds[key]
             values[key] = (tuple(ast.literal_eval(text)) if kind is tuple else
                            text if kind is str else kind(text))
@@ -96,13 +137,16 @@ def stage_summary(directory):
     return summary
 
 
-def read_results(out, runs):
-    """{run: {mode: summary}} of the stages finished in `out`, as run_all returns them."""
+def read_results(out, job):
+    """{name: {mode: summary}} of the stages finished in `out`, as run_all returns them;
+    `job`: Settings (its cases) or Cases, Table 1 runs or names."""
+    job = job_cases(job) if isinstance(job, Settings) else job
     results = {}
-    for run in runs:
-        folders = {mode: stage_dir(out, run, mode) for mode in ("single", "multi")}
-        results[run] = {mode: stage_summary(folder) for mode, folder in folders.items()
-                        if (folder / "summary.txt").exists()}
+    for case in job:
+        folders = {mode: stage_dir(out, case, mode) for mode in ("single", "multi")}
+        results[case_name(case)] = {mode: stage_summary(folder)
+                                    for mode, folder in folders.items()
+                                    if (folder / "summary.txt").exists()}
     return results
 
 
@@ -116,13 +160,20 @@ def steps_of(case, settings):
 
 # -- stage 2 start: grains placed by p(y) -----------------------------------------------------
 
-def place_grains(profile, case, grains, length, seed, bed_origin=None):
+def place_grains(profile, case, grains, length, seed, bed_origin=None, bed_heights=None):
     """(x, y, u, v) of `grains` grains: heights drawn from p(y), x uniform over the periodic
-    length, no grain overlapping another or a bed grain; velocities the single stage's mean
-    u_p(y), v_p(y) in the grain's bin."""
+    length, no grain overlapping another or the bed; velocities the single stage's mean
+    u_p(y), v_p(y) in the grain's bin. The bed is the case's: bed grains of diameter d at
+    x = origin + k d (origin d/2 unless given), y = bed_heights[k] (0 for the regular bed;
+    a random bed's from bed_heights_of), or the plane y = 0 (flat)."""
     rng = np.random.default_rng(seed)
     d = case.d
     origin = d / 2 if bed_origin is None else bed_origin
+    flat = case.bed == "flat"
+    if bed_heights is None and case.bed == "random":
+        raise ValueError("a random bed needs its bed grain heights (bed_heights_of)")
+    heights = (np.zeros(max(1, int(round(length / d)))) if bed_heights is None else
+               np.asarray(bed_heights, dtype=float))
     edges = profile.edges
     weights = profile.pdf * np.diff(edges)
     if weights.sum() <= 0:
@@ -133,11 +184,15 @@ def place_grains(profile, case, grains, length, seed, bed_origin=None):
     placed = []
 
     def free(x, y):
-        # bed grains at x = origin + k d on y = 0
-        k = round((x - origin) / d)
-        for kk in (k - 1, k, k + 1):
-            if (x - origin - kk * d) ** 2 + y * y < d * d:
+        if flat:
+            if y < d / 2:    # a grain of radius d/2 on the plane y = 0
                 return False
+        else:
+            # the three nearest bed grains, at x = origin + k d on y = heights[k] (periodic)
+            k = round((x - origin) / d)
+            for kk in (k - 1, k, k + 1):
+                if (x - origin - kk * d) ** 2 + (y - heights[kk % heights.size]) ** 2 < d * d:
+                    return False
         cx, cy = int(x // d) % ncell, int(y // d)
         for i in (cx - 1, cx, cx + 1):
             for j in (cy - 1, cy, cy + 1):
@@ -162,6 +217,38 @@ def place_grains(profile, case, grains, length, seed, bed_origin=None):
     return np.array(placed)
 
 
+BED_SCRIPT = """# the bed of stage 2 (bedload.pipeline.bed_heights_of): fix bedload/wall writes it
+units cgs
+dimension 2
+boundary p f p
+atom_style sphere
+region box block 0 {length!r} {low!r} {h!r} {zlo!r} {zhi!r}
+create_box 1 box
+fix bed all bedload/wall {bed} diameter {d!r} plane 0.0 restitution {e!r} {f!r} rest 0 &
+    bedfile {bedfile}
+run 0
+"""
+
+
+def bed_heights_of(case, length, directory, runner_name="lmp_bedload"):
+    """Heights of the bed grain centres (cm) of the case's bed over the periodic length
+    `length`, as fix bedload/wall builds it in the stage's box: zeros for the regular bed,
+    None for the flat one; a random bed's from the fix itself (a run of 0 steps writing its
+    bedfile), so that Python does not repeat its random numbers."""
+    if case.bed == "flat":
+        return None
+    if case.bed == "regular":
+        return np.zeros(int(round(length / case.d)))
+    directory = Path(directory).resolve()
+    script = directory / "in.bed"
+    bedfile = directory / "bed.txt"
+    script.write_text(BED_SCRIPT.format(
+        length=length, low=-case.d, h=case.h, zlo=-case.d / 2, zhi=case.d / 2, d=case.d,
+        bed=f"random {case.bed_seed}", e=case.e, f=case.f, bedfile=bedfile))
+    runner.run(runner_name, script)
+    return np.loadtxt(bedfile, comments="#", ndmin=2)[:, 2]
+
+
 def write_data(path, case, placed, length, title):
     d = case.d
     sigma = case.s * case.rho
@@ -178,8 +265,11 @@ def write_data(path, case, placed, length, title):
 # -- running jobs with a progress display -----------------------------------------------------
 
 class Job:
-    def __init__(self, run, mode, directory, variables, total_steps, block_steps, spinup_steps):
-        self.run, self.mode, self.directory = run, mode, Path(directory)
+    """One stage of one case: its LAMMPS variables and its progress, read from its log."""
+
+    def __init__(self, case, mode, directory, variables, total_steps, block_steps,
+                 spinup_steps):
+        self.case, self.mode, self.directory = case, mode, Path(directory)
         self.variables = variables
         self.total_steps, self.block_steps, self.spinup_steps = (total_steps, block_steps,
                                                                  spinup_steps)
@@ -189,10 +279,15 @@ class Job:
 
     @property
     def name(self):
-        return f"run {self.run} {self.mode}"
+        label = (self.case.label if isinstance(self.case, model.Case) else
+                 f"run {self.case}" if isinstance(self.case, int) else str(self.case))
+        return f"{label} {self.mode}"
 
     def poll(self):
-        """Current step from the last thermo line of the job's log."""
+        """Current step from the last thermo line of the job's log.
+
+        Not lammps.formats.LogFile: it reads the whole log and keeps a run's thermo rows only
+        once the run has ended ("Loop time"), so it cannot follow a run in progress."""
         log = self.directory / "log.lammps"
         try:
             with open(log, "rb") as stream:
@@ -206,21 +301,29 @@ class Job:
                 self.step = int(parts[0])
                 return
 
+    @property
+    def steps(self):
+        return self.spinup_steps + self.total_steps
+
     def fraction(self):
         if self.finished:
             return 1.0
-        total = self.spinup_steps + self.total_steps
-        return min(1.0, self.step / total) if total else 0.0
+        return min(1.0, self.step / self.steps) if self.steps else 0.0
+
+    def status(self):
+        """"block K, at most M:SS left" once an estimate can be made, else ""."""
+        f = self.fraction()
+        if not self.started or self.finished or f <= 0.02:
+            return ""
+        block = max(0, (self.step - self.spinup_steps) // self.block_steps)
+        left = (time.time() - self.started) * (1 - f) / f
+        # the run stops at convergence, usually before its last block: an upper bound
+        return f"block {block}, at most {format_seconds(left)} left"
 
     def describe(self):
-        f = self.fraction()
-        block = max(0, (self.step - self.spinup_steps) // self.block_steps)
-        text = f"{self.name}: {100 * f:3.0f}%"
-        if self.started and not self.finished and f > 0.02:
-            left = (time.time() - self.started) * (1 - f) / f
-            # the run stops at convergence, usually before its last block: an upper bound
-            text += f" block {block}, at most {format_seconds(left)} left"
-        return text
+        text = f"{self.name}: {100 * self.fraction():3.0f}%"
+        status = self.status()
+        return f"{text} {status}" if status else text
 
 
 def format_seconds(seconds):
@@ -228,57 +331,123 @@ def format_seconds(seconds):
     return f"{seconds // 60}:{seconds % 60:02d}"
 
 
+def _tqdm():
+    """A tqdm.tqdm (Debian's python3-tqdm) whose bar_format may use {status}, the bar's
+    `status` text; None where python3-tqdm is not installed."""
+    try:
+        from tqdm import tqdm
+    except ImportError:
+        return None
+
+    class Bar(tqdm):
+        status = ""
+
+        @property
+        def format_dict(self):
+            return dict(super().format_dict, status=self.status)
+
+    return Bar
+
+
 class Progress:
-    """One line with every running job (percent, block, estimated time left), refreshed
-    in place on a terminal and every `every` seconds otherwise."""
+    """Every running job (run, stage, percent, block, time left: an upper bound, as a stage
+    stops at convergence) and the stages done. On a terminal, one tqdm bar per job under a
+    line of the stages done, refreshed every second; otherwise (a file, a pipe, or no
+    python3-tqdm) one plain line every `every` seconds. Finished stages print one line each."""
+
+    JOB_BAR = "{desc}: {percentage:3.0f}%|{bar:20}| {status}"
+    TOTAL_BAR = "{desc}: {n_fmt}/{total_fmt} stages done, {elapsed} elapsed"
 
     def __init__(self, stream=sys.stderr, every=10.0):
         self.stream, self.every = stream, every
         self.jobs = []
         self.done = 0
-        self.expected = 0
+        self._expected = 0
         self.lock = threading.Lock()
         self.stop = threading.Event()
         self.tty = hasattr(stream, "isatty") and stream.isatty()
+        self.tqdm = _tqdm() if self.tty else None
+        self.bars = {}
+        self.total = None
         self.t0 = time.time()
         self.thread = threading.Thread(target=self._loop, daemon=True)
 
+    @property
+    def expected(self):
+        return self._expected
+
+    @expected.setter
+    def expected(self, count):
+        with self.lock:
+            self._expected = count
+            if self.total is not None:
+                self.total.total = count
+                self.total.refresh()
+
     def __enter__(self):
+        if self.tqdm:
+            self.total = self.tqdm(total=self._expected, desc="BEDLOAD", file=self.stream,
+                                   bar_format=self.TOTAL_BAR, position=0, leave=True,
+                                   ncols=self._columns())
         self.thread.start()
         return self
 
     def __exit__(self, *exc):
         self.stop.set()
         self.thread.join()
-        self._show(final=True)
+        with self.lock:
+            for bar in self.bars.values():
+                bar.close()
+            self.bars.clear()
+            if self.total is not None:
+                self.total.close()
 
     def add(self, job):
         with self.lock:
             self.jobs.append(job)
+            if self.tqdm:
+                self.bars[job] = self.tqdm(total=job.steps, desc=job.name, file=self.stream,
+                                           bar_format=self.JOB_BAR, leave=False,
+                                           ncols=self._columns())
 
     def finish(self, job, message):
         with self.lock:
             self.jobs.remove(job)
             self.done += 1
-            self.stream.write(("\r\033[K" if self.tty else "") +
-                              f"[{self.done}/{self.expected}] {message}\n")
-            self.stream.flush()
+            line = f"[{self.done}/{self._expected}] {message}"
+            if self.tqdm:
+                self.bars.pop(job).close()
+                self.tqdm.write(line, file=self.stream)
+                self.total.update(1)
+            else:
+                self.stream.write(line + "\n")
+                self.stream.flush()
+
+    @staticmethod
+    def _columns():
+        # the terminal's width; 100 where it says 0 (tqdm would drop bar_format then)
+        return shutil.get_terminal_size((100, 24)).columns
 
     def _loop(self):
         while not self.stop.wait(1.0 if self.tty else self.every):
             self._show()
 
-    def _show(self, final=False):
+    def _show(self):
         with self.lock:
             for job in self.jobs:
                 job.poll()
-            running = " | ".join(job.describe() for job in self.jobs)
-            if final or not running:
+            if self.tqdm:
+                for job, bar in self.bars.items():
+                    bar.n = min(job.step, bar.total)
+                    bar.status = job.status()
+                    bar.refresh()
+                self.total.refresh()
                 return
-            line = f"[{self.done}/{self.expected} done, {format_seconds(time.time() - self.t0)}] " \
-                   f"{running}"
-            self.stream.write(("\r\033[K" + line[:200]) if self.tty else line + "\n")
-            self.stream.flush()
+            running = " | ".join(job.describe() for job in self.jobs)
+            if running:
+                self.stream.write(f"[{self.done}/{self._expected} done, "
+                                  f"{format_seconds(time.time() - self.t0)}] {running}\n")
+                self.stream.flush()
 
 
 def compress(path):
@@ -322,19 +491,24 @@ def run_job(job, settings, progress):
 
 
 def common_variables(case, settings, directory):
-    return {"bl_run": case.run, "dt_factor": settings.dt_factor, "block": settings.block,
-            "blocks": settings.blocks, "spinup": settings.spinup,
-            "tolerance": settings.tolerance, "out": str(directory.resolve()),
-            "traced": settings.traced, "trace_time": settings.trace_time,
-            "dump_time": settings.dump_time, "seed": settings.seed + case.run}
+    """The -var values of in.bedload for a stage of `case`: the case's (Case.variables),
+    then the job's settings."""
+    variables = case.variables()
+    variables.update({
+        "dt_factor": settings.dt_factor, "block": settings.block, "blocks": settings.blocks,
+        "spinup": settings.spinup, "tolerance": settings.tolerance,
+        "out": str(Path(directory).resolve()), "traced": settings.traced,
+        "trace_time": settings.trace_time, "dump_time": settings.dump_time,
+        "seed": settings.seed + case.seed_offset})
+    return variables
 
 
 def make_job(case, mode, settings, out, extra):
-    directory = stage_dir(out, case.run, mode)
+    directory = stage_dir(out, case, mode)
     spin, block, most = steps_of(case, settings)
     variables = common_variables(case, settings, directory)
     variables.update(extra, mode=mode)
-    return Job(case.run, mode, directory, variables, most, block, spin)
+    return Job(case, mode, directory, variables, most, block, spin)
 
 
 def single_stage(case, settings, out, progress):
@@ -344,42 +518,61 @@ def single_stage(case, settings, out, progress):
 
 
 def multi_stage(case, settings, out, progress, single_summary):
-    single_dir = stage_dir(out, case.run, "single")
-    directory = stage_dir(out, case.run, "multi")
+    single_dir = stage_dir(out, case, "single")
+    directory = stage_dir(out, case, "multi")
     directory.mkdir(parents=True, exist_ok=True)
     u_mean = single_summary["u_mean"]
     grains, length = model.control_volume(case, u_mean, settings.grains)
     profile = stats.online_profile(single_dir / "profile.txt")
-    placed = place_grains(profile, case, grains, length, settings.seed + 100 * case.run)
+    bed = bed_heights_of(case, length, directory, settings.runner)
+    placed = place_grains(profile, case, grains, length, settings.seed + 100 * case.seed_offset,
+                          bed_heights=bed)
     data = directory / "init.data"
     write_data(data, case, placed, length,
-               f"BEDLOAD run {case.run} stage 2: {grains} grains placed by the single stage's "
+               f"BEDLOAD {case.label} stage 2: {grains} grains placed by the single stage's "
                f"p(y) (u_p = {u_mean:.3f} cm/s)")
     job = make_job(case, "multi", settings, out, {"init": str(data.resolve())})
     return run_job(job, settings, progress)
 
 
 def run_all(settings, out, stream=sys.stderr, progress_every=10.0):
-    """Both stages of every run in settings.runs; returns {run: {mode: summary}}."""
+    """Both stages of every case of the job (job_cases); returns {name: {mode: summary}}."""
+    job = job_cases(settings)
     out = Path(out).resolve()    # LAMMPS runs in the script's folder: absolute paths
     out.mkdir(parents=True, exist_ok=True)
     write_settings(out, settings)
     workers = settings.jobs or os.cpu_count() or 1
-    results = {run: {} for run in settings.runs}
+    results = {case.name: {} for case in job}
     with Progress(stream, progress_every) as progress, ThreadPoolExecutor(workers) as pool:
-        progress.expected = 2 * len(settings.runs)
+        progress.expected = 2 * len(job)
 
-        def both(run):
-            case = model.case(run)
-            results[run]["single"] = single_stage(case, settings, out, progress)
-            results[run]["multi"] = multi_stage(case, settings, out, progress,
-                                                results[run]["single"])
+        def both(case):
+            results[case.name]["single"] = single_stage(case, settings, out, progress)
+            results[case.name]["multi"] = multi_stage(case, settings, out, progress,
+                                                      results[case.name]["single"])
 
-        # heaviest first (small steps, dense grains), so the last job to start is short
-        futures = [pool.submit(both, run) for run in sorted(settings.runs, reverse=True)]
+        # heaviest first (smallest Eq. 7 step: run 5 of Table 1), so the last job to start
+        # is short
+        futures = [pool.submit(both, case) for case in sorted(job, key=lambda c: c.dt_eq7)]
         for future in futures:
             future.result()
     return results
+
+
+def _bounded(kind, low, closed=True):
+    """An argparse type: a `kind` number >= low (> low when not closed)."""
+    def parse(text):
+        try:
+            value = kind(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(
+                f"must be {'an integer' if kind is int else 'a number'}, got {text!r}") from None
+        if value < low or (value == low and not closed):
+            raise argparse.ArgumentTypeError(
+                f"must be {'>=' if closed else '>'} {low:g}, got {text}")
+        return value
+    parse.__name__ = kind.__name__    # argparse names the type in its messages
+    return parse
 
 
 def add_arguments(parser):
@@ -387,46 +580,76 @@ def add_arguments(parser):
     parser.add_argument("--quick", action="store_true",
                         help="small, short settings for tests (about a minute for all runs)")
     parser.add_argument("--runs", type=int, nargs="+", choices=model.RUNS,
-                        help="Table 1 runs (default: all five)")
-    parser.add_argument("--grains", type=int, help="stage 2 target grain count N")
-    parser.add_argument("--single-grains", type=int, help="stage 1 grain count")
-    parser.add_argument("--blocks", type=int, help="most blocks per stage")
-    parser.add_argument("--block", type=float, help="block length (simulated s)")
-    parser.add_argument("--tolerance", type=float, help="convergence tolerance")
-    parser.add_argument("--dt-factor", type=float, help="time step as a multiple of Eq. 7")
-    parser.add_argument("--jobs", type=int, help="simultaneous jobs (default: one per core)")
+                        help="Table 1 runs (default: all five, none with --case)")
+    parser.add_argument("--case", nargs="+", metavar="FILE",
+                        help="flume case files (.toml or .json, doc/main_job.md): run these "
+                             "cases (after the --runs given)")
+    parser.add_argument("--grains", type=_bounded(int, 1), help="stage 2 target grain count N")
+    parser.add_argument("--single-grains", type=_bounded(int, 1), help="stage 1 grain count")
+    parser.add_argument("--blocks", type=_bounded(int, 1), help="most blocks per stage")
+    parser.add_argument("--block", type=_bounded(float, 0, closed=False),
+                        help="block length (simulated s)")
+    parser.add_argument("--spinup", type=_bounded(float, 0),
+                        help="simulated s before the statistics start (default 1; rounded up "
+                             "to whole blocks)")
+    parser.add_argument("--seed", type=_bounded(int, 1),
+                        help=f"random seed: stage 1 creates its grains with SEED + R, stage 2 "
+                             f"places them with SEED + 100 R (R: the Table 1 run, 0 for other "
+                             f"cases; default {Settings.seed})")
+    parser.add_argument("--dump-interval", type=_bounded(float, 0, closed=False),
+                        metavar="T", help="simulated s between frames of grains.dump.gz "
+                                          f"(default {Settings.dump_time})")
+    parser.add_argument("--tolerance", type=_bounded(float, 0, closed=False),
+                        help="convergence tolerance")
+    parser.add_argument("--dt-factor", type=_bounded(float, 0, closed=False),
+                        help="time step as a multiple of Eq. 7")
+    parser.add_argument("--jobs", type=_bounded(int, 0),
+                        help="simultaneous jobs (default: one per core)")
     parser.add_argument("--runner", choices=runner.RUNNERS, help="how LAMMPS is run")
     parser.add_argument("--out", default="results", help="output folder (default results)")
-    parser.add_argument("--no-report", action="store_true", help="skip report and figures")
+    parser.add_argument("--no-report", action="store_true",
+                        help="skip report and figures (results.csv and results.json are "
+                             "written all the same)")
     return parser
 
 
 def settings_of(args):
-    """The Settings that the options of add_arguments ask for."""
+    """The Settings that the options of add_arguments ask for (CaseError for a bad case
+    file)."""
     settings = QUICK if args.quick else Settings()
-    changes = {"runs": tuple(args.runs) if args.runs else None, "grains": args.grains,
-               "single_grains": args.single_grains, "blocks": args.blocks,
-               "block": args.block, "tolerance": args.tolerance, "dt_factor": args.dt_factor,
-               "jobs": args.jobs, "runner": args.runner}
-    return replace(settings, **{k: v for k, v in changes.items() if v is not None})
+    case_files = getattr(args, "case", None) or ()
+    runs = tuple(args.runs) if args.runs else (() if case_files else None)
+    changes = {"runs": runs, "cases": tuple(cases.read_case(path) for path in case_files),
+               "grains": args.grains, "single_grains": args.single_grains,
+               "blocks": args.blocks, "block": args.block, "spinup": args.spinup,
+               "seed": args.seed, "dump_time": args.dump_interval,
+               "tolerance": args.tolerance, "dt_factor": args.dt_factor, "jobs": args.jobs,
+               "runner": args.runner}
+    settings = replace(settings, **{k: v for k, v in changes.items() if v is not None})
+    job_cases(settings)    # names unique
+    return settings
 
 
 def main_job(settings, out, write_report=True):
-    """Both stages of the runs, then the report: what `bedload run` does."""
+    """Both stages of the job's cases, then results.csv/json and the report: what
+    `bedload run` does."""
     try:
         runner.require(settings.runner)
     except paths.PathError as error:
         sys.exit(f"{error} (runner {settings.runner})")
+    from . import report
     t0 = time.time()
     results = run_all(settings, out)
-    print(f"BEDLOAD main job: {2 * len(settings.runs)} stages in "
+    print(f"BEDLOAD main job: {2 * len(job_cases(settings))} stages in "
           f"{format_seconds(time.time() - t0)} (m:ss) with {settings.jobs or os.cpu_count()} "
           f"jobs at a time")
     if write_report:
-        from . import report
         path = report.write_report(out, settings, results)
         print(f"BEDLOAD report: {path}")
-        report.print_table(results, settings)
+    else:
+        report.write_results(out, settings, results)
+    print(f"BEDLOAD results: {Path(out) / 'results.csv'}, {Path(out) / 'results.json'}")
+    report.print_table(results, settings)
     return results
 
 

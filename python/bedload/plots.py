@@ -1,8 +1,8 @@
 """Figures of the main job (doc/model.md, section 6), matplotlib's Figure API, PNG files.
 
-Every figure has one column per Table 1 run and draws the single and multi stages of
-that run side by side (same axes, two lines). Inputs are the `RunStatistics` objects of
-bedload.report.
+Every figure has one column per case (a Table 1 run or another flume case) and draws the
+single and multi stages of that case side by side (same axes, two lines). Inputs are the
+`RunStatistics` objects of bedload.report.
 """
 
 from matplotlib.figure import Figure
@@ -20,7 +20,7 @@ def _grid(nrows, ncols, width=3.0, height=2.4):
 
 def _label_runs(axes, runs):
     for col, (run, st) in enumerate(runs):
-        axes[0, col].set_title(f"run {run}, tau* = {st.case.taustar:.2f}")
+        axes[0, col].set_title(f"{st.case.label}, tau* = {st.case.taustar:.2f}")
 
 
 def pdf_grid(runs, quantities, path, scale=None, xlabel=None):
@@ -154,7 +154,7 @@ def mean_bed_velocities(runs, path):
             ax.plot(tau, values, marker="os"[k % 2], ls="-" if mode == "single" else "--",
                     color=STYLE[mode]["color"], label=f"{mode}: {label}")
     for ax, name in zip(axes[0], ("mean u at bed contacts (cm/s)", "mean v at bed contacts (cm/s)")):
-        ax.set_xlabel("tau* (Table 1 label)")
+        ax.set_xlabel("tau* (the case's taustar; Table 1: its label)")
         ax.set_ylabel(name)
         ax.legend(fontsize=7)
     fig.savefig(path, dpi=90)

@@ -1,11 +1,16 @@
-"""The main job's report: one Markdown page with every figure and a table of per-run
-figures, from the files the two stages wrote (bedload.pipeline).
+"""The main job's report: one Markdown page with every figure and a table of per-case
+figures, and the same figures per case and mode as results.csv and results.json, from the
+files the two stages wrote (bedload.pipeline).
 
     from bedload import report
-    report.write_report("results", settings)           # results/report.md, results/figures/
-    st = report.collect("results", 3)                   # RunStatistics of run 3
+    report.write_report("results", settings)   # results/report.md, results.csv/.json, figures/
+    st = report.collect("results", 3)           # RunStatistics of Table 1 run 3
+    st = report.collect("results", "flume")     # of the case results/flume (its case.toml)
 """
 
+import csv
+import json
+import math
 import os
 import re
 import subprocess
@@ -14,8 +19,8 @@ from pathlib import Path
 
 import numpy as np
 
-from . import __version__, model, paths, plots, stats
-from .pipeline import stage_dir, stage_summary
+from . import __version__, cases, model, paths, plots, stats
+from .pipeline import job_cases, read_results, stage_dir, stage_summary
 
 HOP_SCALE = {"hop_length": lambda st: st.case.d, "hop_height": lambda st: st.case.d}
 
@@ -59,9 +64,14 @@ class ModeStatistics:
 
 @dataclass
 class RunStatistics:
-    run: int
+    name: str                # the case's name (its folder)
     case: model.Case
     modes: dict = field(default_factory=dict)
+
+    @property
+    def run(self):
+        """The Table 1 run, None for another case."""
+        return self.case.run
 
 
 def collect_mode(directory):
@@ -88,41 +98,118 @@ def collect_mode(directory):
     return data
 
 
-def collect(out, run):
-    st = RunStatistics(run, model.case(run))
+def case_of(out, case):
+    """The Case of `case`: a Case, a Table 1 run number, or the name of a case folder of
+    `out` (read from its case.toml)."""
+    if isinstance(case, model.Case):
+        return case
+    if isinstance(case, int):
+        return model.case(case)
+    return cases.read_case(Path(out) / case / "case.toml")
+
+
+def collect(out, case):
+    """RunStatistics of one case of the job in `out` (a Case, Table 1 run or name)."""
+    c = case_of(out, case)
+    st = RunStatistics(c.name, c)
     for mode in plots.MODES:
-        directory = stage_dir(out, run, mode)
+        directory = stage_dir(out, c, mode)
         if (directory / "summary.txt").exists():
             st.modes[mode] = collect_mode(directory)
     return st
 
 
+def mode_figures(case, summary, mode):
+    """The per-run figures of one stage (report.md's table, results.csv and .json): grain
+    count, control volume, hops, grain velocity, collision rate, computed transport rate
+    (multi only: the single stage's grains carry no rate of the case), contact solve, length
+    and convergence of the statistics, wall time."""
+    s = summary
+    return {
+        "grains": int(s["grains"]), "length_d": s["length"] / case.d,
+        "hop_length_d": s["hop_length"] / case.d, "hop_height_d": s["hop_height"] / case.d,
+        "u_p": s["u_mean"], "collision_rate": s["collision_rate"],
+        "q_b": s["q_b"] if mode == "multi" else np.nan,
+        # the pair's contact solve: contacts per step, steps that left an overlap above its
+        # tolerance
+        "solve_contacts_mean": s.get("solve_contacts_mean", np.nan),
+        "tolerance_missed": s.get("tolerance_missed", np.nan),
+        "simulated_s": s["stats_time"], "blocks": int(s["blocks"]),
+        "converged": bool(s["converged"]), "dt": s["dt"],
+        "wall_s": s.get("wall_seconds", np.nan)}
+
+
+def case_figures(case):
+    """The figures of a case that do not depend on a stage: the MPM and Wong & Parker rates
+    and tau* from u*."""
+    return {"q_mpm": case.mpm_rate(), "q_wong_parker": case.wong_parker_rate(),
+            "taustar_computed": case.taustar_computed}
+
+
 def table_rows(runs):
-    """Per-run figures: one dict per run."""
+    """Per-case figures: one dict per case ("MODE KEY" for mode_figures' keys)."""
     rows = []
-    for run, st in runs:
+    for _, st in runs:
         c = st.case
-        row = {"run": run, "tau*": c.taustar, "tau* (u*)": c.taustar_computed,
-               "u*": c.ustar, "q_MPM": c.mpm_rate(), "q_WP": c.wong_parker_rate()}
+        row = {"case": c.label, "taustar": c.taustar, "ustar": c.ustar, **case_figures(c)}
         for mode, data in st.modes.items():
-            s = data.summary
-            row[f"{mode} N"] = int(s["grains"])
-            row[f"{mode} L/d"] = s["length"] / c.d
-            row[f"{mode} hop length/d"] = s["hop_length"] / c.d
-            row[f"{mode} hop height/d"] = s["hop_height"] / c.d
-            row[f"{mode} u_p"] = s["u_mean"]
-            row[f"{mode} q_B"] = s["q_b"] * (1.0 if mode == "multi" else np.nan)
-            row[f"{mode} collision rate"] = s["collision_rate"]
-            # the pair's contact solve: steps that left an overlap above its tolerance
-            row[f"{mode} tolerance missed"] = s.get("tolerance_missed", np.nan)
-            row[f"{mode} solve contacts"] = s.get("solve_contacts_mean", np.nan)
-            row[f"{mode} simulated s"] = s["stats_time"]
-            row[f"{mode} blocks"] = int(s["blocks"])
-            row[f"{mode} converged"] = "yes" if s["converged"] else "no"
-            row[f"{mode} wall s"] = s.get("wall_seconds", np.nan)
+            row.update({f"{mode} {key}": value
+                        for key, value in mode_figures(c, data.summary, mode).items()})
             row[f"{mode} agreement"] = data.agreement()
         rows.append(row)
     return rows
+
+
+# results.csv and results.json: the columns, in order
+RESULT_COLUMNS = (
+    ("case", "run", "mode", "grains", "length_d", "hop_length_d", "hop_height_d", "u_p",
+     "collision_rate", "q_b", "q_mpm", "q_wong_parker", "simulated_s", "blocks", "converged",
+     "solve_contacts_mean", "tolerance_missed", "wall_s", "dt") +
+    tuple(f.name for f in model.FIELDS if f.name not in ("name", "run")) +
+    ("taustar_computed", "seed", "spinup", "dump_interval", "dt_factor", "tolerance"))
+
+
+def result_rows(settings, results):
+    """One dict per case and mode of `results` ({name: {mode: summary}}), RESULT_COLUMNS
+    as keys: the stage's figures, the case's values and the job's settings; None where a
+    figure does not apply (q_b of a single stage, slope of a case given u*)."""
+    rows = []
+    for case in job_cases(settings):
+        for mode in plots.MODES:
+            summary = results.get(case.name, {}).get(mode)
+            if summary is None:
+                continue
+            values = {f.name: getattr(case, f.name) for f in model.FIELDS}
+            row = {**values, "case": case.name, "mode": mode,
+                   **mode_figures(case, summary, mode), **case_figures(case),
+                   "seed": settings.seed, "spinup": settings.spinup,
+                   "dump_interval": settings.dump_time, "dt_factor": settings.dt_factor,
+                   "tolerance": settings.tolerance}
+            rows.append({key: _plain(row[key]) for key in RESULT_COLUMNS})
+    return rows
+
+
+def _plain(value):
+    """A JSON value: numpy numbers as Python's, NaN as None."""
+    if isinstance(value, np.generic):
+        value = value.item()
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return value
+
+
+def write_results(out, settings, results=None):
+    """out/results.csv and out/results.json, one row (object) per case and mode
+    (result_rows); returns their paths."""
+    out = Path(out)
+    rows = result_rows(settings, read_results(out, settings) if results is None else results)
+    csv_path, json_path = out / "results.csv", out / "results.json"
+    with open(csv_path, "w", newline="") as stream:
+        writer = csv.DictWriter(stream, fieldnames=RESULT_COLUMNS)
+        writer.writeheader()
+        writer.writerows({k: "" if v is None else v for k, v in row.items()} for row in rows)
+    json_path.write_text(json.dumps(rows, indent=1) + "\n")
+    return csv_path, json_path
 
 
 def lammps_version(log):
@@ -151,7 +238,8 @@ def git_commit(folder=None):
 
 
 def first_log(out, runs):
-    """log.lammps of the first stage found in `out` (None if there is none)."""
+    """log.lammps of the first stage found in `out` (None if there is none); `runs`:
+    Cases, Table 1 runs or names."""
     for run in runs:
         for mode in plots.MODES:
             log = stage_dir(out, run, mode) / "log.lammps"
@@ -165,15 +253,33 @@ def preamble(settings, log=None, commit=None):
     (git_commit() unless given) and of the LAMMPS that wrote `log`; method and settings."""
     commit = git_commit() if commit is None else commit
     lammps = lammps_version(log) if log is not None else None
+    job = job_cases(settings)
+    what = ("the five Table 1 runs" if tuple(settings.runs) == model.RUNS and not settings.cases
+            else ", ".join(case.label for case in job))
+    shown = {k: v for k, v in vars(settings).items() if k != "cases"}
+    shown["cases"] = ", ".join(case.name for case in job)
     return [
-        "# BEDLOAD main job: the five Table 1 runs, single and multi",
+        f"# BEDLOAD main job: {what}, single and multi",
         "",
         f"BEDLOAD {__version__} (git {commit}) on LAMMPS ({lammps or 'version unknown'}).",
         "",
         "Two-stage method of doc/model.md, section 4 (examples/bedload/in.bedload, "
         "python/bedload/pipeline.py). Settings: " +
-        ", ".join(f"{k} = {v}" for k, v in vars(settings).items()) + ".",
+        ", ".join(f"{k} = {v}" for k, v in shown.items()) + ".",
     ]
+
+
+def cases_table(job):
+    """The values of the job's cases (Markdown); each is also OUT/NAME/case.toml."""
+    header = ["case", "d (cm)", "sigma/rho", "nu (cm^2/s)", "h (cm)", "u* (cm/s)", "slope",
+              "tau* Eq. 7 / from u*", "bed", "e / f", "e_p / f_p", "C_M", "k_s (cm)"]
+    body = [[c.label, f"{c.d:g}", f"{c.sigma_rel:g}", f"{c.nu:g}", f"{c.h:g}", f"{c.ustar:.4g}",
+             "-" if c.slope is None else f"{c.slope:g}",
+             f"{c.taustar:.3g} / {c.taustar_computed:.3f}",
+             c.bed + (f" (seed {c.bed_seed})" if c.bed_seed is not None else ""),
+             f"{c.e:g} / {c.f:g}", f"{c.e_p:g} / {c.f_p:g}", f"{c.cm:g}", f"{c.ks:g}"]
+            for c in job]
+    return _markdown_table(header, body)
 
 
 def _markdown_table(header, body):
@@ -183,15 +289,17 @@ def _markdown_table(header, body):
 
 
 def write_report(out, settings, results=None):
+    """out/report.md with out/figures/*.png, and out/results.csv, out/results.json."""
     out = Path(out)
     figures = out / "figures"
     figures.mkdir(parents=True, exist_ok=True)
-    # the runs' statistics side by side, one process per core (parsing dominates)
+    write_results(out, settings, results)
+    job = job_cases(settings)
+    # the cases' statistics side by side, one process per core (parsing dominates)
     from concurrent.futures import ProcessPoolExecutor
-    with ProcessPoolExecutor(min(len(settings.runs), os.cpu_count() or 1)) as pool:
-        collected = list(pool.map(collect, [out] * len(settings.runs), settings.runs))
-    runs = list(zip(settings.runs, collected))
-    runs = [(run, st) for run, st in runs if st.modes]
+    with ProcessPoolExecutor(min(len(job), os.cpu_count() or 1)) as pool:
+        collected = list(pool.map(collect, [out] * len(job), job))
+    runs = [(case.name, st) for case, st in zip(job, collected) if st.modes]
     made = [
         ("Mean grain velocity just before and just after bed contacts",
          plots.mean_bed_velocities(runs, figures / "mean_bed_velocities.png")),
@@ -219,7 +327,7 @@ def write_report(out, settings, results=None):
          plots.convergence(runs, figures / "convergence.png", settings.tolerance)),
     ]
     rows = table_rows(runs)
-    header = ["run", "tau* (label / from u*)", "N single / multi", "L/d multi",
+    header = ["case", "tau* (Eq. 7 / from u*)", "N single / multi", "L/d multi",
               "hop length/d s / m", "hop height/d s / m", "u_p (cm/s) s / m",
               "collisions per grain and s", "q_B multi (cm^2/s)", "q_B MPM", "q_B Wong-Parker",
               "simulated s (blocks) s / m", "converged s / m",
@@ -232,17 +340,18 @@ def write_report(out, settings, results=None):
     body = []
     for row in rows:
         body.append([
-            str(row["run"]), f"{row['tau*']:.2f} / {row['tau* (u*)']:.3f}",
-            pair(row, "N", "{}"), f"{row.get('multi L/d', float('nan')):.0f}",
-            pair(row, "hop length/d", "{:.2f}"), pair(row, "hop height/d", "{:.2f}"),
-            pair(row, "u_p", "{:.1f}"), f"{row.get('multi collision rate', float('nan')):.2f}",
-            f"{row.get('multi q_B', float('nan')):.2f}", f"{row['q_MPM']:.2f}",
-            f"{row['q_WP']:.2f}",
-            " / ".join(f"{row[f'{m} simulated s']:.1f} ({row[f'{m} blocks']})"
+            row["case"], f"{row['taustar']:.2f} / {row['taustar_computed']:.3f}",
+            pair(row, "grains", "{}"), f"{row.get('multi length_d', float('nan')):.0f}",
+            pair(row, "hop_length_d", "{:.2f}"), pair(row, "hop_height_d", "{:.2f}"),
+            pair(row, "u_p", "{:.1f}"), f"{row.get('multi collision_rate', float('nan')):.2f}",
+            f"{row.get('multi q_b', float('nan')):.2f}", f"{row['q_mpm']:.2f}",
+            f"{row['q_wong_parker']:.2f}",
+            " / ".join(f"{row[f'{m} simulated_s']:.1f} ({row[f'{m} blocks']})"
                        for m in plots.MODES if f"{m} blocks" in row),
-            pair(row, "converged", "{}"),
-            f"{row.get('multi solve contacts', float('nan')):.2f} / "
-            f"{row.get('multi tolerance missed', float('nan')):.0f}"])
+            " / ".join("yes" if row[f"{m} converged"] else "no"
+                       for m in plots.MODES if f"{m} converged" in row),
+            f"{row.get('multi solve_contacts_mean', float('nan')):.2f} / "
+            f"{row.get('multi tolerance_missed', float('nan')):.0f}"])
     agreement_body = []
     for row in rows:
         for m in plots.MODES:
@@ -250,17 +359,26 @@ def write_report(out, settings, results=None):
             if not a:
                 continue
             agreement_body.append([
-                str(row["run"]), m, f"{a['pdf_l1']:.4f}", f"{a.get('pdf_l1_sampling', np.nan):.4f}",
+                row["case"], m, f"{a['pdf_l1']:.4f}", f"{a.get('pdf_l1_sampling', np.nan):.4f}",
                 f"{a['wall_l1_max']:.1e}",
                 f"{a['collision_l1']:.1e}" if "collision_l1" in a else "-"])
-    text = preamble(settings, first_log(out, settings.runs)) + [
+    text = preamble(settings, first_log(out, job)) + [
         "",
-        "u* is the input of every run (Table 1); tau* is the run's label. The MPM and Wong & "
-        "Parker rates, and so the grain count N, use tau* computed from u* "
-        "(u*^2/((s-1) g d), 2.5-7.3% above the label: run 2 7.3%, the others 2.5-3.5%); "
-        "Eq. 7's step uses the label.",
+        "u* is the input of every case (Table 1: the table's); tau* is a Table 1 run's label, "
+        "or the case's taustar (default: from u*). The MPM and Wong & Parker rates, and so "
+        "the grain count N, use tau* computed from u* (u*^2/((s-1) g d); for Table 1, 2.5-7.3% "
+        "above the label: run 2 7.3%, the others 2.5-3.5%); Eq. 7's step uses the label.",
+        "",
+        "## Cases",
+        "",
+        cases_table(job),
+        "",
+        "Each case is also OUT/NAME/case.toml (`bedload run --case` runs it again).",
         "",
         "## Per-run figures",
+        "",
+        "The same figures per case and mode, with every value of the case: results.csv, "
+        "results.json.",
         "",
         _markdown_table(header, body),
         "",
@@ -274,7 +392,7 @@ def write_report(out, settings, results=None):
         "means of 10 batches). Wall and collision PDFs: the styles' histograms against the "
         "same events' file (round-off of the printed values only).",
         "",
-        _markdown_table(["run", "mode", "p(y) L1", "expected from sampling", "wall PDFs L1 max",
+        _markdown_table(["case", "mode", "p(y) L1", "expected from sampling", "wall PDFs L1 max",
                          "collision heights L1"], agreement_body),
         "",
     ]
@@ -286,17 +404,16 @@ def write_report(out, settings, results=None):
 
 
 def print_table(results, settings, stream=None):
-    """A short text table of the main figures of each run (for the terminal)."""
+    """A short text table of the main figures of each case (for the terminal)."""
     import sys
     stream = stream or sys.stdout
-    for run in settings.runs:
-        modes = results.get(run, {})
+    for c in job_cases(settings):
+        modes = results.get(c.name, {})
         if not modes:
             continue
-        c = model.case(run)
         s, m = modes.get("single", {}), modes.get("multi", {})
         stream.write(
-            f"BEDLOAD run {run} (tau* {c.taustar:.2f}): N {int(s.get('grains', 0))}/"
+            f"BEDLOAD {c.label} (tau* {c.taustar:.2f}): N {int(s.get('grains', 0))}/"
             f"{int(m.get('grains', 0))}, hop length {s.get('hop_length', np.nan) / c.d:.2f}/"
             f"{m.get('hop_length', np.nan) / c.d:.2f} d, height "
             f"{s.get('hop_height', np.nan) / c.d:.2f}/{m.get('hop_height', np.nan) / c.d:.2f} d, "

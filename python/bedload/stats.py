@@ -12,13 +12,18 @@ Offline: the same quantities recomputed from the dump and event files, on the sa
 
 Every PDF here is a probability density over its bins (counts / (in-range samples x bin
 width)), so it integrates to 1 over its range; `integral` checks it.
+
+Readers: fix ave/chunk files through lammps.formats.AvgChunkFile (python3-lammps) and the
+collision event file through numpy.loadtxt, with the checks they leave out; the others are
+our own where neither reads the layout (each says why).
 """
 
-import gzip
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+from lammps.formats import AvgChunkFile
 
 from .dump import DumpFile
 from .events import read_wall_events
@@ -94,43 +99,42 @@ class ChunkBlock:
 
 
 def read_chunk_blocks(path):
-    """Every block of a fix ave/chunk file (one coordinate column): list of ChunkBlock."""
-    lines = Path(path).read_text().splitlines()
-    names = None
-    blocks = []
-    k = 0
-    while k < len(lines):
-        line = lines[k].strip()
-        k += 1
-        if not line:
-            continue
-        if line.startswith("#"):
-            if line.startswith("# Chunk"):
-                names = line[1:].split()[3:]    # after Chunk Coord1 Ncount
-            continue
-        head = line.split()
-        if names is None or len(head) != 3:
-            raise StatsFormatError(f"{path}: line {k}: expected 'step chunks total' of a fix "
-                                   f"ave/chunk file with one coordinate, got {line[:50]!r}")
-        step, nchunks = int(head[0]), int(head[1])
-        rows = lines[k:k + nchunks]
-        if len(rows) < nchunks:
-            raise StatsFormatError(f"{path}: block at step {step} has {len(rows)} of "
-                                   f"{nchunks} rows")
-        table = np.loadtxt(rows, ndmin=2)
-        if table.shape[1] != 3 + len(names):
-            raise StatsFormatError(f"{path}: block at step {step}: {table.shape[1]} columns, "
-                                   f"expected {3 + len(names)}")
-        k += nchunks
-        blocks.append(ChunkBlock(step, table[:, 1], table[:, 2],
-                                 {name: table[:, 3 + j] for j, name in enumerate(names)}))
-    if not blocks:
+    """Every block of a fix ave/chunk file (one coordinate column): list of ChunkBlock.
+
+    Parsed by lammps.formats.AvgChunkFile; checked here for what it leaves out: a block
+    cut short (it keeps the rows it read), the number of coordinates."""
+    try:
+        data = AvgChunkFile(str(path))
+    except OSError:
+        raise
+    except Exception as error:    # AvgChunkFile raises Exception itself, and IndexError,
+        # ValueError or AssertionError from a malformed row
+        raise StatsFormatError(f"{path}: not a fix ave/chunk file with LAMMPS's header and "
+                               f"whole rows ({type(error).__name__}: {error})") from error
+    steps, chunks = data.timesteps, data.chunks
+    if not steps:
         raise StatsFormatError(f"{path}: no blocks")
-    return blocks
+    rows = [len(chunk["ncount"]) for chunk in chunks]
+    if min(rows) < len(steps):
+        raise StatsFormatError(f"{path}: block at step {steps[-1]} has "
+                               f"{sum(r == len(steps) for r in rows)} of {len(chunks)} rows")
+    if any(len(coord) != 1 for coord in chunks[0]["coord"]):
+        raise StatsFormatError(f"{path}: {len(chunks[0]['coord'][0])} coordinates per chunk, "
+                               f"expected one (bin/1d)")
+    names = [key for key in chunks[0] if key not in ("coord", "ncount", "id")]
+    coord = np.array([chunk["coord"] for chunk in chunks])[:, :, 0]    # (chunk, block)
+    count = np.array([chunk["ncount"] for chunk in chunks])
+    values = {name: np.array([chunk[name] for chunk in chunks]) for name in names}
+    return [ChunkBlock(step, coord[:, k], count[:, k],
+                       {name: column[:, k] for name, column in values.items()})
+            for k, step in enumerate(steps)]
 
 
 def read_vector_blocks(path):
-    """Every output of a fix ave/time file in mode vector: list of (step, array)."""
+    """Every output of a fix ave/time file in mode vector: list of (step, array).
+
+    Our own: lammps.formats has no fix ave/time reader, and numpy.loadtxt reads one table,
+    not blocks with a "step rows" line before each (it parses each block's rows here)."""
     lines = Path(path).read_text().splitlines()
     blocks = []
     k = 0
@@ -155,7 +159,10 @@ def read_vector_blocks(path):
 
 
 def read_summary(path):
-    """The `name value` lines the input script prints at the end (summary.txt)."""
+    """The `name value` lines the input script prints at the end (summary.txt).
+
+    Our own: numpy.genfromtxt would make one column of strings of the values, as some are
+    words (mode single)."""
     summary = {}
     for line in Path(path).read_text().splitlines():
         parts = line.split()
@@ -174,14 +181,19 @@ def read_converge(path):
 
 
 def read_collision_events(path):
-    """fix bedload/collisions' event file: dict of arrays keyed by COLLISION_COLUMNS."""
-    opener = gzip.open if str(path).endswith(".gz") else open
-    with opener(path, "rt") as stream:
-        fields = " ".join(line for line in stream if not line.startswith("#")).split()
-    if len(fields) % len(COLLISION_COLUMNS):
-        raise StatsFormatError(f"{path}: {len(fields)} values are not rows of "
+    """fix bedload/collisions' event file (plain or .gz): dict of arrays keyed by
+    COLLISION_COLUMNS. Parsed by numpy.loadtxt, which opens .gz files itself."""
+    try:
+        with warnings.catch_warnings():    # a stage without collisions: no rows
+            warnings.filterwarnings("ignore", "loadtxt: input contained no data")
+            data = np.loadtxt(path, comments="#", ndmin=2)
+    except ValueError as error:
+        raise StatsFormatError(f"{path}: {error}") from error
+    if data.size == 0:
+        data = data.reshape(0, len(COLLISION_COLUMNS))
+    if data.shape[1] != len(COLLISION_COLUMNS):
+        raise StatsFormatError(f"{path}: rows of {data.shape[1]} values, expected "
                                f"{len(COLLISION_COLUMNS)}")
-    data = np.array(fields, dtype=float).reshape(-1, len(COLLISION_COLUMNS))
     return {name: data[:, k] for k, name in enumerate(COLLISION_COLUMNS)}
 
 

@@ -50,7 +50,7 @@ def test_pipeline_writes_every_file_and_the_report(run3):
     for figure in figures:
         assert figure.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
         assert f"figures/{figure.name}" in text
-    assert "| 3 |" in text and "Wong-Parker" in text and "MPM" in text
+    assert "| run 3 |" in text and "Wong-Parker" in text and "MPM" in text
 
 
 def test_statistics_are_finite_and_normalised(run3):
@@ -364,7 +364,7 @@ def test_chunk_reader_rejects_a_cut_block(run3, tmp_path):
         stats.read_chunk_blocks(cut)
     bad = tmp_path / "bad.txt"
     bad.write_text("# Chunk Coord1 Ncount vx\n1 2\n")
-    with pytest.raises(stats.StatsFormatError, match="step chunks total"):
+    with pytest.raises(stats.StatsFormatError, match="not a fix ave/chunk file"):
         stats.read_chunk_blocks(bad)
 
 
@@ -385,5 +385,5 @@ def test_pipeline_takes_a_relative_output_folder(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     settings = replace(QUICK, runs=(1,), blocks=2, single_grains=20, grains=40)
     results = pipeline.run_all(settings, "relative", stream=io.StringIO())
-    assert results[1]["multi"]["grains"] > 0
+    assert results["run1"]["multi"]["grains"] > 0
     assert (tmp_path / "relative" / "run1" / "multi" / "log.lammps").stat().st_size > 0
