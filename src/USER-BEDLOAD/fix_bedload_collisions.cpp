@@ -6,6 +6,7 @@
 #include "fix_bedload_collisions.h"
 
 #include "atom.h"
+#include "bedload_args.h"
 #include "bedload_common.h"
 #include "bedload_text.h"
 #include "comm.h"
@@ -13,10 +14,12 @@
 #include "error.h"
 #include "force.h"
 #include "memory.h"
+#include "modify.h"
 #include "update.h"
 #include "utils.h"
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstring>
 
@@ -26,43 +29,57 @@ using BEDLOAD::Vec3;
 
 namespace {
 constexpr int kEventFields = 19;    // step time id_a id_b, contact x y z, v_a v_b before, after
-}
+constexpr char kStyle[] = "fix bedload/collisions";
+// first value of the global restart state since the time was stored in it (before: nbins)
+constexpr double kRestartFormat = -2.0;
+}    // namespace
 
 /* ---------------------------------------------------------------------- */
 
 FixBedloadCollisions::FixBedloadCollisions(LAMMPS *lmp, int narg, char **arg) :
     FixBedloadPerAtom(lmp, narg, arg, 1), nbins(50), ylo(0.0), yhi(0.0), range_set(false),
-    recorded(0.0), reduced_recorded(0.0), reduced_at(-1), events_every(100), events_fp(nullptr)
+    recorded(0.0), reduced_recorded(0.0), reduced_at(-1), events_every(100), events_fp(nullptr),
+    time_offset(0.0), restart_time(0.0), restart_step(-1)
 {
-  BEDLOAD::require_sphere_grains(lmp, "fix bedload/collisions");
+  BEDLOAD::require_sphere_grains(lmp, kStyle);
+  bool events_given = false;
   int iarg = 3;
   while (iarg < narg) {
     if (strcmp(arg[iarg], "histogram") == 0) {
+      if (range_set) error->all(FLERR, "{}: keyword 'histogram' is given twice", kStyle);
       if (iarg + 3 >= narg)
-        error->all(FLERR, "fix bedload/collisions: keyword 'histogram' needs nbins ylo yhi");
-      nbins = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
-      ylo = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
-      yhi = utils::numeric(FLERR, arg[iarg + 3], false, lmp);
-      if (nbins < 1)
-        error->all(FLERR, "fix bedload/collisions: keyword 'histogram' needs nbins >= 1, got {}",
-                   nbins);
-      if (yhi <= ylo)
-        error->all(FLERR, "fix bedload/collisions: keyword 'histogram' needs yhi > ylo, got {} {}",
-                   ylo, yhi);
+        error->all(FLERR, "{}: keyword 'histogram' needs nbins ylo yhi, got {} value(s)", kStyle,
+                   narg - iarg - 1);
+      nbins = static_cast<int>(BEDLOAD::integer_arg(lmp, kStyle, "keyword 'histogram' nbins",
+                                                    arg[iarg + 1], 1, BEDLOAD::kMaxBins));
+      ylo = BEDLOAD::number_arg(lmp, kStyle, "keyword 'histogram' ylo", arg[iarg + 2],
+                                BEDLOAD::any_finite());
+      yhi = BEDLOAD::number_arg(lmp, kStyle, "keyword 'histogram' yhi", arg[iarg + 3],
+                                BEDLOAD::any_finite());
+      if (!(yhi > ylo))
+        error->all(FLERR, "{}: keyword 'histogram' needs yhi > ylo, got ylo {} yhi {}", kStyle,
+                   arg[iarg + 2], arg[iarg + 3]);
+      // the bin width is (yhi - ylo) / nbins: finite, and wide enough to tell bins apart
+      const double width = (yhi - ylo) / nbins;
+      if (!std::isfinite(yhi - ylo) || !(ylo + width > ylo) || !(yhi - width < yhi))
+        error->all(FLERR,
+                   "{}: keyword 'histogram' range {} to {} in {} bins has no usable bin width "
+                   "(too wide or too narrow for double precision)",
+                   kStyle, arg[iarg + 2], arg[iarg + 3], nbins);
       range_set = true;
       iarg += 4;
     } else if (strcmp(arg[iarg], "events") == 0) {
+      if (events_given) error->all(FLERR, "{}: keyword 'events' is given twice", kStyle);
       if (iarg + 2 >= narg)
-        error->all(FLERR, "fix bedload/collisions: keyword 'events' needs file every");
+        error->all(FLERR, "{}: keyword 'events' needs file every, got {} value(s)", kStyle,
+                   narg - iarg - 1);
       events_path = arg[iarg + 1];
-      events_every = utils::inumeric(FLERR, arg[iarg + 2], false, lmp);
-      if (events_every < 1)
-        error->all(FLERR, "fix bedload/collisions: keyword 'events' needs every >= 1, got {}",
-                   events_every);
+      events_every = static_cast<int>(BEDLOAD::integer_arg(lmp, kStyle, "keyword 'events' every",
+                                                           arg[iarg + 2], 1, MAXSMALLINT));
+      events_given = true;
       iarg += 3;
     } else {
-      error->all(FLERR, "fix bedload/collisions: unknown keyword '{}' (valid: histogram, events)",
-                 arg[iarg]);
+      error->all(FLERR, "{}: unknown keyword '{}' (valid: histogram, events)", kStyle, arg[iarg]);
     }
   }
   if (!range_set) {
@@ -85,21 +102,49 @@ FixBedloadCollisions::FixBedloadCollisions(LAMMPS *lmp, int narg, char **arg) :
   reduced_histogram.assign(nbins, 0.0);
   for (int i = 0; i < atom->nlocal; i++) peratom[i][0] = 0.0;
 
-  if (!events_path.empty() && comm->me == 0) {
-    events_fp = fopen(events_path.c_str(), "w");
-    if (!events_fp)
-      error->one(FLERR, "fix bedload/collisions: cannot open events file {}: {}", events_path,
-                 utils::getsyserror());
-    fputs("# fix bedload/collisions events: one line per grain-grain collision\n"
-          "# step time id_a id_b x y z ua va wa ub vb wb ua' va' wa' ub' vb' wb'\n"
-          "# (x y z: contact point; velocities of grains a and b before, then after)\n",
-          events_fp);
+  if (!events_path.empty()) {
+    // rank 0 writes the file; every rank learns whether it could (a collective error)
+    int failed = 0;
+    const char *doing = "open";
+    if (comm->me == 0) {
+      errno = 0;
+      events_fp = fopen(events_path.c_str(), "w");
+      if (!events_fp) {
+        failed = errno ? errno : EIO;
+      } else {
+        doing = "write";
+        // flushed at once, so that a file that takes no data (a full disk) is found here
+        if (fputs("# fix bedload/collisions events: one line per grain-grain collision\n"
+                  "# step time id_a id_b x y z ua va wa ub vb wb ua' va' wa' ub' vb' wb'\n"
+                  "# (x y z: contact point; velocities of grains a and b before, then after)\n",
+                  events_fp) < 0 ||
+            fflush(events_fp) != 0)
+          failed = errno ? errno : EIO;
+      }
+    }
+    MPI_Bcast(&failed, 1, MPI_INT, 0, world);
+    if (failed) events_failed(doing, failed);
   }
 }
 
 FixBedloadCollisions::~FixBedloadCollisions()
 {
-  if (events_fp) fclose(events_fp);
+  // every write was flushed and checked; a close that fails now can only be reported
+  if (events_fp && fclose(events_fp) != 0)
+    error->warning(FLERR, "{}: closing events file {} failed: {}", kStyle, events_path,
+                   utils::getsyserror());
+}
+
+// an events file that cannot be opened or written: an error on every rank (rank 0 gives
+// up the file first, so that nothing tries to write it again)
+void FixBedloadCollisions::events_failed(const char *doing, int error_number)
+{
+  if (events_fp) {
+    fclose(events_fp);
+    events_fp = nullptr;
+  }
+  error->all(FLERR, "{}: cannot {} events file {}: {}", kStyle, doing, events_path,
+             std::strerror(error_number));
 }
 
 int FixBedloadCollisions::setmask()
@@ -110,7 +155,33 @@ int FixBedloadCollisions::setmask()
 void FixBedloadCollisions::init()
 {
   if (!force->pair || !force->pair_match("bedload/restitution", 1, 0))
-    error->all(FLERR, "fix bedload/collisions needs pair_style bedload/restitution");
+    error->all(FLERR, "fix bedload/collisions needs pair_style bedload/restitution, not {}",
+               force->pair ? force->pair_style : "none");
+  // the pair feeds one fix only: a second one would record nothing
+  const Fix *first = nullptr;
+  for (int f = 0; f < modify->nfix; f++) {
+    const Fix *fix = modify->fix[f];
+    if (strcmp(fix->style, style) != 0) continue;
+    if (first)
+      error->all(FLERR,
+                 "{}: fixes '{}' and '{}' are both defined; pair bedload/restitution records "
+                 "its collisions for one only (unfix one, or give one fix both keywords)",
+                 kStyle, first->id, fix->id);
+    first = fix;
+  }
+  // the first run after a restart: its event times go on from the restart file's time,
+  // also where LAMMPS's own time starts again (LAMMPS 29Sep2021 does not store it); in a
+  // run, LAMMPS's time at this step is update->atime (Integrate::init set atimestep)
+  if (restart_step >= 0 && update->whichflag == 1) {
+    if (update->ntimestep == restart_step) time_offset = restart_time - lammps_time();
+    restart_step = -1;    // after reset_timestep: LAMMPS's time as it is
+  }
+}
+
+// LAMMPS's elapsed simulation time at the current step (as thermo's keyword time)
+double FixBedloadCollisions::lammps_time() const
+{
+  return update->atime + static_cast<double>(update->ntimestep - update->atimestep) * update->dt;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -150,7 +221,7 @@ void FixBedloadCollisions::record(int a, int b, double tau, const Vec3 &n, const
   }
   if (events_path.empty()) return;
   const double time =
-      update->atime + (update->ntimestep - 1 - update->atimestep + tau) * update->dt;
+      time_offset + update->atime + (update->ntimestep - 1 - update->atimestep + tau) * update->dt;
   const double row[kEventFields] = {static_cast<double>(update->ntimestep),
                                     time,
                                     static_cast<double>(atom->tag[a]),
@@ -190,19 +261,26 @@ void FixBedloadCollisions::flush_events()
   // by step, time, then atom IDs
   const std::vector<double> all =
       BEDLOAD::gather_sorted_rows(world, event_buffer, kEventFields, {0, 1, 2, 3});
-  if (!events_fp) return;
-  BEDLOAD::TextRows text;
-  for (size_t r = 0; r < all.size() / kEventFields; r++) {
-    const double *row = &all[r * kEventFields];
-    text.field(static_cast<long long>(row[0]))
-        .field(row[1], 15)
-        .field(static_cast<long long>(row[2]))
-        .field(static_cast<long long>(row[3]));
-    for (int k = 4; k < kEventFields; k++) text.field(row[k], 15);
-    text.end_row();
+  int failed = 0;
+  if (events_fp) {
+    BEDLOAD::TextRows text;
+    for (size_t r = 0; r < all.size() / kEventFields; r++) {
+      const double *row = &all[r * kEventFields];
+      text.field(static_cast<long long>(row[0]))
+          .field(row[1], 15)
+          .field(static_cast<long long>(row[2]))
+          .field(static_cast<long long>(row[3]));
+      for (int k = 4; k < kEventFields; k++) text.field(row[k], 15);
+      text.end_row();
+    }
+    const std::string &block = text.str();
+    errno = 0;
+    if ((!block.empty() && fwrite(block.data(), 1, block.size(), events_fp) != block.size()) ||
+        fflush(events_fp) != 0)
+      failed = errno ? errno : EIO;
   }
-  text.write(events_fp);
-  fflush(events_fp);
+  MPI_Bcast(&failed, 1, MPI_INT, 0, world);
+  if (failed) events_failed("write", failed);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -234,13 +312,20 @@ double FixBedloadCollisions::compute_array(int row, int column)
 
 /* ---------------------------------------------------------------------- */
 
+// global state: format, nbins, collisions recorded, the event time at this step and the
+// step, then the histogram (totals over ranks). Restart files written before the time was
+// stored hold nbins, recorded, histogram.
 void FixBedloadCollisions::write_restart(FILE *fp)
 {
-  std::vector<double> local(2 + nbins, 0.0), list(2 + nbins, 0.0);
-  local[1] = recorded;
-  std::copy(histogram.begin(), histogram.end(), local.begin() + 2);
-  MPI_Reduce(local.data(), list.data(), 2 + nbins, MPI_DOUBLE, MPI_SUM, 0, world);
-  list[0] = nbins;
+  constexpr int kHead = 5;
+  std::vector<double> local(kHead + nbins, 0.0), list(kHead + nbins, 0.0);
+  local[2] = recorded;
+  std::copy(histogram.begin(), histogram.end(), local.begin() + kHead);
+  MPI_Reduce(local.data(), list.data(), kHead + nbins, MPI_DOUBLE, MPI_SUM, 0, world);
+  list[0] = kRestartFormat;
+  list[1] = nbins;
+  list[3] = time_offset + lammps_time();
+  list[4] = static_cast<double>(update->ntimestep);
   if (comm->me == 0) {
     const int size = static_cast<int>(list.size() * sizeof(double));
     fwrite(&size, sizeof(int), 1, fp);
@@ -251,12 +336,21 @@ void FixBedloadCollisions::write_restart(FILE *fp)
 void FixBedloadCollisions::restart(char *buf)
 {
   const auto *list = reinterpret_cast<const double *>(buf);
-  if (static_cast<int>(list[0]) != nbins)
-    error->all(FLERR, "fix bedload/collisions: restart file has {} histogram bins, the command {}",
-               static_cast<int>(list[0]), nbins);
-  if (comm->me != 0) return;
-  recorded = list[1];
-  std::copy(list + 2, list + 2 + nbins, histogram.begin());
+  const bool timed = list[0] == kRestartFormat;
+  const int stored_bins = static_cast<int>(timed ? list[1] : list[0]);
+  if (stored_bins != nbins)
+    error->all(FLERR,
+               "{}: the restart file's fix {} has {} histogram bins, this command {}: give "
+               "'histogram {} ...' (the same bins), or another fix ID to start afresh",
+               kStyle, id, stored_bins, nbins, stored_bins);
+  const double *counts = timed ? list + 5 : list + 2;
+  if (timed) {
+    restart_time = list[3];
+    restart_step = static_cast<bigint>(list[4]);
+  }
+  if (comm->me != 0) return;    // the totals are kept on rank 0
+  recorded = timed ? list[2] : list[1];
+  std::copy(counts, counts + nbins, histogram.begin());
 }
 
 void FixBedloadCollisions::set_arrays(int i)

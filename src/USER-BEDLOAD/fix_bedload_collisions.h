@@ -62,8 +62,15 @@ class FixBedloadCollisions : public FixBedloadPerAtom {
   FILE *events_fp;
   std::vector<double> event_buffer;
 
+  // event times after a restart: time_offset is added to LAMMPS's time, so that they go on
+  // from restart_time, the time at restart_step stored in the restart file (-1: none)
+  double time_offset, restart_time;
+  bigint restart_step;
+
   void reduce();
   void flush_events();
+  void events_failed(const char *doing, int error_number);
+  double lammps_time() const;
 };
 
 }    // namespace LAMMPS_NS

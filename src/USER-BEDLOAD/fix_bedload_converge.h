@@ -50,6 +50,10 @@ class FixBedloadConverge : public Fix {
   double pdf_change, profile_change;
   bigint converged_step;    // 0 until converged
   bool stopped;             // this run was stopped by this fix
+
+  void write_line(const std::string &text);
+  void check_layout();
+  void check_block(const std::vector<double> &now, int nrows, int ncols);
 };
 
 }    // namespace LAMMPS_NS

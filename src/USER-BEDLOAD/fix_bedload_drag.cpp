@@ -7,6 +7,7 @@
 #include "fix_bedload_drag.h"
 
 #include "atom.h"
+#include "bedload_args.h"
 #include "bedload_common.h"
 #include "comm.h"
 #include "domain.h"
@@ -20,15 +21,20 @@
 #include "utils.h"
 #include "variable.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <string>
+#include <vector>
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
 using BEDLOAD::Vec3;
 
 namespace {
+const char kStyle[] = "fix bedload/drag";
+
 int axis_index(const char *name)
 {
   if (strcmp(name, "x") == 0) return 0;
@@ -88,8 +94,12 @@ FixBedloadDrag::~FixBedloadDrag()
 
 void FixBedloadDrag::parse_args(int narg, char **arg)
 {
+  using BEDLOAD::any_finite;
+  using BEDLOAD::non_negative;
+  using BEDLOAD::positive;
   const int dim = domain->dimension;
-  bool have_fluid = false;
+  bool have_fluid = false, have_axes = false;
+  std::vector<std::string> seen;    // keywords given so far: each at most once
   int iarg = 3;
 
   // number of values following keyword arg[iarg]; stops with a message naming them
@@ -98,23 +108,24 @@ void FixBedloadDrag::parse_args(int narg, char **arg)
       error->all(FLERR, "fix bedload/drag: keyword '{}' needs {} value(s): {}", keyword, count,
                  names);
   };
-  auto number = [&](int i) {
-    return utils::numeric(FLERR, arg[i], false, lmp);
+  // value arg[i], named `name` of keyword `keyword`, finite and within `range`
+  auto number = [&](int i, const char *keyword, const char *name, const BEDLOAD::Range &range) {
+    return BEDLOAD::number_arg(lmp, kStyle, fmt::format("keyword '{}' {}", keyword, name), arg[i],
+                               range);
   };
 
   while (iarg < narg) {
     const char *keyword = arg[iarg];
+    if (std::find(seen.begin(), seen.end(), keyword) != seen.end())
+      error->all(FLERR,
+                 "fix bedload/drag: keyword '{}' given twice (each keyword at most once; the "
+                 "second would silently replace the first)",
+                 keyword);
+    seen.emplace_back(keyword);
     if (strcmp(keyword, "fluid") == 0) {
       need("fluid", 2, "rho nu");
-      rho_fluid = number(iarg + 1);
-      nu_fluid = number(iarg + 2);
-      if (rho_fluid <= 0.0)
-        error->all(FLERR, "fix bedload/drag: keyword 'fluid' needs density rho > 0, got {}",
-                   rho_fluid);
-      if (nu_fluid <= 0.0)
-        error->all(FLERR,
-                   "fix bedload/drag: keyword 'fluid' needs kinematic viscosity nu > 0, got {}",
-                   nu_fluid);
+      rho_fluid = number(iarg + 1, "fluid", "density rho", positive());
+      nu_fluid = number(iarg + 2, "fluid", "kinematic viscosity nu", positive());
       have_fluid = true;
       iarg += 3;
     } else if (strcmp(keyword, "drag") == 0) {
@@ -124,22 +135,18 @@ void FixBedloadDrag::parse_args(int narg, char **arg)
         continue;
       }
       need("drag", 2, "CDinf cRe (or 'off')");
-      drag_law.cd_inf = number(iarg + 1);
-      drag_law.c_re = number(iarg + 2);
-      if (drag_law.cd_inf < 0.0 || drag_law.c_re < 0.0 ||
-          (drag_law.cd_inf == 0.0 && drag_law.c_re == 0.0))
+      drag_law.cd_inf = number(iarg + 1, "drag", "CDinf", non_negative());
+      drag_law.c_re = number(iarg + 2, "drag", "cRe", non_negative());
+      if (drag_law.cd_inf == 0.0 && drag_law.c_re == 0.0)
         error->all(FLERR,
                    "fix bedload/drag: keyword 'drag' needs CDinf >= 0 and cRe >= 0, not both 0 "
                    "(use 'drag off'), got {} {}",
-                   drag_law.cd_inf, drag_law.c_re);
+                   arg[iarg + 1], arg[iarg + 2]);
       drag_on = true;
       iarg += 3;
     } else if (strcmp(keyword, "addedmass") == 0) {
       need("addedmass", 1, "CM");
-      added_mass_coeff = number(iarg + 1);
-      if (added_mass_coeff < 0.0)
-        error->all(FLERR, "fix bedload/drag: keyword 'addedmass' needs CM >= 0, got {}",
-                   added_mass_coeff);
+      added_mass_coeff = number(iarg + 1, "addedmass", "CM", non_negative());
       iarg += 2;
     } else if (strcmp(keyword, "weight") == 0) {
       if (iarg + 1 < narg && strcmp(arg[iarg + 1], "off") == 0) {
@@ -148,17 +155,25 @@ void FixBedloadDrag::parse_args(int narg, char **arg)
         continue;
       }
       need("weight", 4, "g gx gy gz (or 'off')");
-      gravity = number(iarg + 1);
-      weight_dir = Vec3(number(iarg + 2), number(iarg + 3), number(iarg + 4));
-      if (gravity <= 0.0)
-        error->all(FLERR, "fix bedload/drag: keyword 'weight' needs gravity g > 0, got {}",
-                   gravity);
-      if (weight_dir.norm() == 0.0)
-        error->all(FLERR, "fix bedload/drag: keyword 'weight' needs a non-zero direction gx gy gz");
+      gravity = number(iarg + 1, "weight", "gravity g", positive());
+      weight_dir = Vec3(number(iarg + 2, "weight", "direction gx", any_finite()),
+                        number(iarg + 3, "weight", "direction gy", any_finite()),
+                        number(iarg + 4, "weight", "direction gz", any_finite()));
+      const double length = weight_dir.norm();
+      if (length == 0.0)
+        error->all(FLERR,
+                   "fix bedload/drag: keyword 'weight' needs a non-zero direction gx gy gz, got "
+                   "{} {} {}",
+                   arg[iarg + 2], arg[iarg + 3], arg[iarg + 4]);
+      if (!std::isfinite(length))
+        error->all(FLERR,
+                   "fix bedload/drag: keyword 'weight' direction gx gy gz must have a finite "
+                   "length (it is normalized), got {} {} {}",
+                   arg[iarg + 2], arg[iarg + 3], arg[iarg + 4]);
       if (dim == 2 && weight_dir[2] != 0.0)
         error->all(FLERR,
                    "fix bedload/drag: keyword 'weight' direction must have gz = 0 in 2d, got {}",
-                   weight_dir[2]);
+                   arg[iarg + 4]);
       weight_dir.normalize();
       weight_on = true;
       iarg += 5;
@@ -174,28 +189,25 @@ void FixBedloadDrag::parse_args(int narg, char **arg)
       } else if (strcmp(style, "uniform") == 0) {
         iarg++;
         need("flow uniform", 3, "Ux Uy Uz");
-        flow_uniform = Vec3(number(iarg + 1), number(iarg + 2), number(iarg + 3));
+        flow_uniform = Vec3(number(iarg + 1, "flow uniform", "Ux", any_finite()),
+                            number(iarg + 2, "flow uniform", "Uy", any_finite()),
+                            number(iarg + 3, "flow uniform", "Uz", any_finite()));
         if (dim == 2 && flow_uniform[2] != 0.0)
           error->all(FLERR, "fix bedload/drag: keyword 'flow uniform' needs Uz = 0 in 2d, got {}",
-                     flow_uniform[2]);
+                     arg[iarg + 3]);
+        BEDLOAD::check_value(lmp, kStyle, "keyword 'flow uniform' speed |(Ux, Uy, Uz)|",
+                             flow_uniform.norm(), non_negative());
         flow_style = FLOW_UNIFORM;
         iarg += 4;
       } else if (strcmp(style, "log") == 0) {
         iarg++;
         need("flow log", 4, "ustar kappa ks datum");
-        log_law.ustar = number(iarg + 1);
-        log_law.kappa = number(iarg + 2);
-        log_law.ks = number(iarg + 3);
-        log_law.datum = number(iarg + 4);
-        if (log_law.ustar < 0.0)
-          error->all(FLERR, "fix bedload/drag: keyword 'flow log' needs ustar >= 0, got {}",
-                     log_law.ustar);
-        if (log_law.kappa <= 0.0)
-          error->all(FLERR, "fix bedload/drag: keyword 'flow log' needs kappa > 0, got {}",
-                     log_law.kappa);
-        if (log_law.ks <= 0.0)
-          error->all(FLERR, "fix bedload/drag: keyword 'flow log' needs roughness ks > 0, got {}",
-                     log_law.ks);
+        log_law.ustar = number(iarg + 1, "flow log", "ustar", non_negative());
+        log_law.kappa = number(iarg + 2, "flow log", "kappa", positive());
+        log_law.ks = number(iarg + 3, "flow log", "roughness ks", positive());
+        log_law.datum = number(iarg + 4, "flow log", "datum", any_finite());
+        BEDLOAD::check_value(lmp, kStyle, "keyword 'flow log' ustar/kappa",
+                             log_law.ustar / log_law.kappa, non_negative());
         flow_style = FLOW_LOG;
         iarg += 5;
       } else if (strcmp(style, "variable") == 0) {
@@ -236,6 +248,7 @@ void FixBedloadDrag::parse_args(int narg, char **arg)
       if (dim == 2 && (streamwise_axis == 2 || vertical_axis == 2))
         error->all(FLERR, "fix bedload/drag: keyword 'axes' must use x and y in 2d, got {} {}",
                    arg[iarg + 1], arg[iarg + 2]);
+      have_axes = true;
       iarg += 3;
     } else {
       error->all(FLERR,
@@ -246,6 +259,13 @@ void FixBedloadDrag::parse_args(int narg, char **arg)
   }
 
   if (!have_fluid) error->all(FLERR, "fix bedload/drag: keyword 'fluid rho nu' is required");
+  if (have_axes && flow_style != FLOW_LOG)
+    error->all(FLERR,
+               "fix bedload/drag: keyword 'axes' orients the log law and needs 'flow log' (the "
+               "flow is {} here)",
+               flow_style == FLOW_NONE          ? "none"
+                   : flow_style == FLOW_UNIFORM ? "uniform"
+                                                : "variable");
 
   if (flow_style == FLOW_LOG) {
     const double top = domain->boxhi[vertical_axis];
@@ -271,9 +291,11 @@ int FixBedloadDrag::setmask()
 
 void FixBedloadDrag::init()
 {
+  check_time_step();
   dtv = update->dt;
   dtf = 0.5 * update->dt;
   fold_constants();
+  check_constants();
 
   if (utils::strmatch(update->integrate_style, "^respa"))
     error->all(FLERR, "fix bedload/drag does not support run_style respa");
@@ -309,15 +331,35 @@ void FixBedloadDrag::check_grains()
   const double *radius = atom->radius;
   const double *rmass = atom->rmass;
   const int *mask = atom->mask;
+  // 1: a radius or mass <= 0 or not finite; 2: the inertial mass or submerged weight of
+  // a grain is not finite (a huge grain or fluid density, CM or g)
   int bad = 0;
-  for (int i = 0; i < atom->nlocal; i++)
-    if ((mask[i] & groupbit) && (radius[i] <= 0.0 || rmass[i] <= 0.0)) bad = 1;
+  for (int i = 0; i < atom->nlocal; i++) {
+    if (!(mask[i] & groupbit)) continue;
+    if (!(radius[i] > 0.0 && std::isfinite(radius[i]) && rmass[i] > 0.0 &&
+          std::isfinite(rmass[i]))) {
+      bad = std::max(bad, 1);
+      continue;
+    }
+    const double diameter = 2.0 * radius[i];
+    const double d3 = diameter * diameter * diameter;
+    const double inertia = rmass[i] + added_mass_per_d3 * d3;
+    const double weight = weight_on ? (rmass[i] - displaced_mass_per_d3 * d3) * gravity : 0.0;
+    if (!(std::isfinite(inertia) && std::isfinite(1.0 / inertia) && std::isfinite(weight)))
+      bad = std::max(bad, 2);
+  }
   int bad_any = 0;
   MPI_Allreduce(&bad, &bad_any, 1, MPI_INT, MPI_MAX, world);
-  if (bad_any)
+  if (bad_any == 1)
     error->all(FLERR,
-               "fix bedload/drag: every grain in group {} needs radius > 0 and mass > 0 "
-               "(point particles have no drag)",
+               "fix bedload/drag: every grain in group {} needs radius > 0 and mass > 0, both "
+               "finite (point particles have no drag)",
+               group->names[igroup]);
+  if (bad_any == 2)
+    error->all(FLERR,
+               "fix bedload/drag: a grain in group {} has an inertial mass m + CM rho pi d^3/6 "
+               "or a submerged weight (m - rho pi d^3/6) g that is not finite "
+               "(keywords 'fluid', 'addedmass', 'weight' and the grain's size and mass)",
                group->names[igroup]);
 }
 
@@ -325,9 +367,22 @@ void FixBedloadDrag::check_grains()
 
 void FixBedloadDrag::reset_dt()
 {
+  check_time_step();
   dtv = update->dt;
   dtf = 0.5 * update->dt;
   fold_constants();
+  check_constants();
+}
+
+/* ----------------------------------------------------------------------
+   the integrator runs forward in time only: a step <= 0 (or not finite) would
+   run it backwards, where the drag grows the slip instead of damping it
+------------------------------------------------------------------------- */
+
+void FixBedloadDrag::check_time_step()
+{
+  BEDLOAD::check_value(lmp, kStyle, "the time step (timestep command)", update->dt,
+                       BEDLOAD::positive());
 }
 
 /* ---------------------------------------------------------------------- */
@@ -415,11 +470,35 @@ void FixBedloadDrag::evaluate_flow_variables()
     } else if (flow_var_atom[k]) {
       double *first = (atom->nlocal > 0) ? &fluid_state[0][k] : nullptr;
       input->variable->compute_atom(flow_var_index[k], igroup, first, 4, 0);
+      check_atom_flow(k);
     } else {
       flow_var_value[k] = input->variable->compute_equal(flow_var_index[k]);
+      if (!std::isfinite(flow_var_value[k]))
+        BEDLOAD::check_value(lmp, kStyle, flow_variable_text(k), flow_var_value[k],
+                             BEDLOAD::any_finite());
     }
   }
   modify->addstep_compute(update->ntimestep + 1);
+}
+
+// "variable 'U' (Ux) of keyword 'flow variable'": what a message about component k names
+std::string FixBedloadDrag::flow_variable_text(int k) const
+{
+  static const char *const component[3] = {"Ux", "Uy", "Uz"};
+  return fmt::format("variable '{}' ({}) of keyword 'flow variable'", flow_var_name[k],
+                     component[k]);
+}
+
+// an atom-style component, just evaluated into column k of fluid_state: finite for every
+// grain of the group (the rank holding a bad grain stops, naming it)
+void FixBedloadDrag::check_atom_flow(int k)
+{
+  const int *mask = atom->mask;
+  for (int i = 0; i < atom->nlocal; i++)
+    if ((mask[i] & groupbit) && !std::isfinite(fluid_state[i][k]))
+      BEDLOAD::check_value(lmp, kStyle,
+                           fmt::format("{} at atom {}", flow_variable_text(k), atom->tag[i]),
+                           fluid_state[i][k], BEDLOAD::any_finite(), false);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -463,6 +542,38 @@ void FixBedloadDrag::fold_constants()
   displaced_mass_per_d3 = rho_fluid * sixth_pi;
   weight_accel = gravity * weight_dir;
   beta_coeffs = BEDLOAD::drag_beta_coeffs(rho_fluid, nu_fluid, drag_law);
+}
+
+/* ----------------------------------------------------------------------
+   the folded constants and the largest flow speed are finite: each keyword's values
+   are, but their products can overflow (e.g. rho = nu = 1e300)
+------------------------------------------------------------------------- */
+
+void FixBedloadDrag::check_constants()
+{
+  using BEDLOAD::check_value;
+  const BEDLOAD::Range range = BEDLOAD::non_negative();
+  check_value(lmp, kStyle, "the added mass per d^3, CM rho pi/6 (keywords 'addedmass', 'fluid')",
+              added_mass_per_d3, range);
+  check_value(lmp, kStyle, "the displaced mass per d^3, rho pi/6 (keyword 'fluid')",
+              displaced_mass_per_d3, range);
+  if (drag_on) {
+    check_value(lmp, kStyle,
+                "the drag constant rho (pi/8) CDinf (keywords 'fluid' rho and 'drag' CDinf)",
+                beta_coeffs.per_speed_d2, range);
+    check_value(lmp, kStyle,
+                "the drag constant rho (pi/8) cRe nu (keywords 'fluid' rho nu and 'drag' cRe)",
+                beta_coeffs.constant_d, range);
+  }
+  if (flow_style == FLOW_LOG) {
+    // U grows with height: its largest value in the box is at the top
+    const double top = domain->boxhi[vertical_axis];
+    check_value(lmp, kStyle,
+                fmt::format("the log-law flow speed at the top of the box ({} = {}) of keyword "
+                            "'flow log'",
+                            "xyz"[vertical_axis], top),
+                BEDLOAD::log_law_velocity(top, log_law), range);
+  }
 }
 
 /* ----------------------------------------------------------------------

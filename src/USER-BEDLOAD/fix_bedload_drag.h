@@ -89,9 +89,13 @@ class FixBedloadDrag : public Fix {
 
   void parse_args(int narg, char **arg);
   void fold_constants();
+  void check_constants();
+  void check_time_step();
   template <bool WEIGHT> GrainTerms grain_terms(int i) const;
   void check_grains();
   void evaluate_flow_variables();
+  void check_atom_flow(int k);
+  std::string flow_variable_text(int k) const;
   template <int FLOW> BEDLOAD::Vec3 flow_velocity(int i) const;
   template <int FLOW> BEDLOAD::Vec3 start_flow_velocity(int i) const;
   template <int FLOW, bool DRAG, bool WEIGHT> void first_half();

@@ -7,6 +7,7 @@
 #include "fix_bedload_wall.h"
 
 #include "atom.h"
+#include "bedload_args.h"
 #include "bedload_common.h"
 #include "bedload_contact.h"
 #include "bedload_text.h"
@@ -19,16 +20,77 @@
 #include "utils.h"
 
 #include <algorithm>
+#include <cerrno>
+#include <climits>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
+#include <new>
+#include <set>
+#include <sys/stat.h>
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
 using BEDLOAD::Vec3;
 
 namespace {
+constexpr const char *kStyle = "fix bedload/wall";
 constexpr int kEventFields = 13;    // kind, step, time, id, then 9 values (see doc)
 constexpr double kRadToDeg = 180.0 / BEDLOAD::kPi;
+
+// bed grains of a regular or random bed at most (their heights: 80 MB)
+constexpr long long kMaxBedGrains = BEDLOAD::kMaxBins;
+// the origin of the bed row within this many box lengths of the box: the bed grain
+// centres x0 + k d_b near the box then keep the precision of the box coordinates
+constexpr double kOriginBoxLengths = 10.0;
+// contacts of one grain in one step at most (a bound on the work of a step)
+constexpr long long kMaxContactsLimit = 1000000;
+// histogram ranges: wide enough for any units, narrow enough that bin widths and
+// densities stay finite normal numbers
+constexpr double kHistogramRangeMin = 1e-100, kHistogramRangeMax = 1e100;
+
+// layout of the restart state: version 2 starts with -2 (version 1, before event times were
+// kept, started with nbins, always >= 1)
+constexpr int kRestartVersion = 2;
+
+const char *const kKeywords =
+    "plane, diameter, origin, sigma, restitution, coeffs, rest, maxcontacts, histogram, "
+    "events, bedfile";
+
+// an integer written as one (optional sign and digits), whatever its size
+bool looks_like_integer(const char *text)
+{
+  if (*text == '+' || *text == '-') text++;
+  if (!*text) return false;
+  for (; *text; text++)
+    if (*text < '0' || *text > '9') return false;
+  return true;
+}
+
+// a whole word that is a finite number within range (the test of BEDLOAD::number_arg, for
+// values read on one rank from a file, where the error must be raised on all ranks)
+bool file_number(const std::string &word, const BEDLOAD::Range &range, double &value)
+{
+  char *end = nullptr;
+  errno = 0;
+  value = std::strtod(word.c_str(), &end);
+  return end != word.c_str() && *end == '\0' && errno != ERANGE && std::isfinite(value) &&
+      range.holds(value);
+}
+
+// runs `allocate` (which may throw std::bad_alloc) on every rank; whether it worked on all
+template <class Allocate> bool allocated_everywhere(MPI_Comm world, Allocate allocate)
+{
+  int allocated = 1;
+  try {
+    allocate();
+  } catch (std::bad_alloc &) {
+    allocated = 0;
+  }
+  int everywhere = 0;
+  MPI_Allreduce(&allocated, &everywhere, 1, MPI_INT, MPI_MIN, world);
+  return everywhere != 0;
+}
 }    // namespace
 
 /* ---------------------------------------------------------------------- */
@@ -40,10 +102,11 @@ FixBedloadWall::FixBedloadWall(LAMMPS *lmp, int narg, char **arg) :
     gravity(0.0), rho_fluid(0.0), added_mass_coeff(0.0), nbins(50), vmax(0.0), lmax(0.0), hmax(0.0),
     vmax_set(false), lmax_set(false), hmax_set(false), sums{}, step_contacts(0), step_projected(0),
     step_max_contacts(0), reduced_sums{}, reduced_step{}, reduced_at(-1), clock(0.0),
+    time_offset(0.0), restart_time_pending(false), restart_time(0.0), restart_step(0),
     events_every(100), events_fp(nullptr)
 {
   BEDLOAD::cite_model(lmp);
-  BEDLOAD::require_sphere_grains(lmp, "fix bedload/wall");
+  BEDLOAD::require_sphere_grains(lmp, kStyle);
   if (domain->triclinic) error->all(FLERR, "fix bedload/wall requires an orthogonal box");
 
   parse_args(narg, arg);
@@ -61,29 +124,37 @@ FixBedloadWall::FixBedloadWall(LAMMPS *lmp, int narg, char **arg) :
   extarray = 0;
   nevery = 1;
 
-  histogram.assign(static_cast<size_t>(NQ) * nbins, 0.0);
-  reduced_histogram.assign(histogram.size(), 0.0);
+  allocate_histograms();
 
   for (int i = 0; i < atom->nlocal; i++) FixBedloadWall::set_arrays(i);
 
-  if (!events_path.empty() && comm->me == 0) {
-    events_fp = fopen(events_path.c_str(), "w");
-    if (!events_fp)
-      error->one(FLERR, "fix bedload/wall: cannot open events file {}: {}", events_path,
-                 utils::getsyserror());
-    fputs("# fix bedload/wall events. Contact rows:\n"
-          "# c step time id x y alpha u_in v_in u_out v_out angle_in angle_out\n"
-          "# Hop rows (one bed contact, or lift-off, to the next):\n"
-          "# h step time id x_start length height duration\n",
-          events_fp);
-  }
+  if (!events_path.empty()) open_events();
 }
 
 /* ---------------------------------------------------------------------- */
 
 FixBedloadWall::~FixBedloadWall()
 {
-  if (events_fp) fclose(events_fp);
+  // the events were flushed (and checked) at the end of the last run
+  if (events_fp && fclose(events_fp) != 0)
+    error->warning(FLERR, "fix bedload/wall: cannot close events file {}: {}", events_path,
+                   utils::getsyserror());
+}
+
+/* ----------------------------------------------------------------------
+   a problem found on rank 0 alone (reading or writing a file) stops every rank with an
+   error naming it; nothing when the problem is empty. Collective.
+------------------------------------------------------------------------- */
+
+void FixBedloadWall::stop_on_problem(const std::string &problem_on_root)
+{
+  int length = comm->me == 0 ? static_cast<int>(problem_on_root.size()) : 0;
+  MPI_Bcast(&length, 1, MPI_INT, 0, world);
+  if (length == 0) return;
+  std::string text = problem_on_root;
+  text.resize(length);
+  MPI_Bcast(&text[0], length, MPI_CHAR, 0, world);
+  error->all(FLERR, "{}", text);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -101,9 +172,13 @@ void FixBedloadWall::parse_args(int narg, char **arg)
     iarg++;
   } else if (strcmp(style, "random") == 0) {
     bed_style = BED_RANDOM;
-    if (iarg + 1 >= narg) error->all(FLERR, "fix bedload/wall: bed style random needs a seed");
-    seed = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
-    if (seed <= 0) error->all(FLERR, "fix bedload/wall: random bed seed must be > 0, got {}", seed);
+    const char *text = iarg + 1 < narg ? arg[iarg + 1] : "";
+    if (!looks_like_integer(text))
+      error->all(FLERR,
+                 "fix bedload/wall: bed style random needs a seed first, an integer from 1 to {} "
+                 "('random <seed> diameter <d_b> ...'), got {}",
+                 INT_MAX, *text ? fmt::format("'{}'", text) : std::string("nothing"));
+    seed = static_cast<int>(BEDLOAD::integer_arg(lmp, kStyle, "random seed", text, 1, INT_MAX));
     iarg += 2;
   } else {
     error->all(FLERR, "fix bedload/wall: unknown bed style '{}' (valid: flat, regular, random)",
@@ -115,53 +190,56 @@ void FixBedloadWall::parse_args(int narg, char **arg)
       error->all(FLERR, "fix bedload/wall: keyword '{}' needs {} value(s): {}", keyword, count,
                  names);
   };
-  auto number = [&](int i) {
-    return utils::numeric(FLERR, arg[i], false, lmp);
+  auto number = [&](int i, const char *name, const BEDLOAD::Range &range) {
+    return BEDLOAD::number_arg(lmp, kStyle, name, arg[i], range);
   };
-  auto unit_interval = [&](const char *name, double value) {
-    if (value < 0.0 || value > 1.0)
-      error->all(FLERR, "fix bedload/wall: {} must be between 0 and 1, got {}", name, value);
-  };
+  const BEDLOAD::Range unit = BEDLOAD::between(0.0, 1.0);
+  const BEDLOAD::Range histogram_range = BEDLOAD::between(kHistogramRangeMin, kHistogramRangeMax);
 
+  std::set<std::string> seen;
+  bool restitution_given = false;
   std::string coeff_file, coeff_name;
   while (iarg < narg) {
     const char *keyword = arg[iarg];
+    if (!seen.insert(keyword).second)
+      error->all(FLERR, "fix bedload/wall: keyword '{}' is given twice; give it once", keyword);
     if (strcmp(keyword, "plane") == 0) {
       need("plane", 1, "y");
-      plane = number(iarg + 1);
+      plane = number(iarg + 1, "plane y_b", BEDLOAD::any_finite());
       iarg += 2;
     } else if (strcmp(keyword, "diameter") == 0) {
       need("diameter", 1, "d_b");
-      bed_diameter = number(iarg + 1);
-      if (bed_diameter <= 0.0)
-        error->all(FLERR, "fix bedload/wall: keyword 'diameter' needs d_b > 0, got {}",
-                   bed_diameter);
+      bed_diameter = number(iarg + 1, "diameter d_b", BEDLOAD::positive());
       iarg += 2;
     } else if (strcmp(keyword, "origin") == 0) {
       need("origin", 1, "x0");
-      origin = number(iarg + 1);
+      const double reach = kOriginBoxLengths * domain->xprd;
+      origin = number(iarg + 1,
+                      "origin x0 (within 10 box lengths of the box, so that the bed grain "
+                      "positions keep their precision)",
+                      BEDLOAD::between(domain->boxlo[0] - reach, domain->boxhi[0] + reach));
       origin_set = true;
       iarg += 2;
     } else if (strcmp(keyword, "sigma") == 0) {
       need("sigma", 1, "standard deviation of bed grain heights");
-      height_sigma = number(iarg + 1);
-      if (height_sigma < 0.0)
-        error->all(FLERR, "fix bedload/wall: keyword 'sigma' needs a value >= 0, got {}",
-                   height_sigma);
+      height_sigma = number(iarg + 1, "sigma", BEDLOAD::non_negative());
       sigma_set = true;
       iarg += 2;
     } else if (strcmp(keyword, "restitution") == 0) {
       need("restitution", 2, "e f");
-      coeff_e = number(iarg + 1);
-      coeff_f = number(iarg + 2);
-      unit_interval("e (tangential restitution)", coeff_e);
-      unit_interval("f (normal restitution)", coeff_f);
-      coeffs_set = true;
+      coeff_e = number(iarg + 1, "restitution e (tangential)", unit);
+      coeff_f = number(iarg + 2, "restitution f (normal)", unit);
+      restitution_given = true;
       iarg += 3;
     } else if (strcmp(keyword, "coeffs") == 0) {
       need("coeffs", 2, "file name");
       coeff_file = arg[iarg + 1];
       coeff_name = arg[iarg + 2];
+      if (coeff_file.empty() || coeff_name.empty())
+        error->all(FLERR,
+                   "fix bedload/wall: keyword 'coeffs' needs a file and a set name, got "
+                   "'{}' '{}'",
+                   coeff_file, coeff_name);
       iarg += 3;
     } else if (strcmp(keyword, "rest") == 0) {
       need("rest", 1, "auto or a normal rebound speed");
@@ -169,57 +247,49 @@ void FixBedloadWall::parse_args(int narg, char **arg)
         rest_auto = true;
       } else {
         rest_auto = false;
-        rest_speed = number(iarg + 1);
-        if (rest_speed < 0.0)
-          error->all(FLERR, "fix bedload/wall: keyword 'rest' needs a speed >= 0 or auto, got {}",
-                     rest_speed);
+        rest_speed =
+            number(iarg + 1, "rest (auto or a normal speed v_rest)", BEDLOAD::non_negative());
       }
       iarg += 2;
     } else if (strcmp(keyword, "maxcontacts") == 0) {
       need("maxcontacts", 1, "contacts per grain and step");
-      max_contacts = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
-      if (max_contacts < 1)
-        error->all(FLERR, "fix bedload/wall: keyword 'maxcontacts' needs a value >= 1, got {}",
-                   max_contacts);
+      max_contacts = static_cast<int>(
+          BEDLOAD::integer_arg(lmp, kStyle, "maxcontacts", arg[iarg + 1], 1, kMaxContactsLimit));
       iarg += 2;
     } else if (strcmp(keyword, "histogram") == 0) {
       need("histogram", 4, "nbins vmax lmax hmax");
-      nbins = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
-      vmax = number(iarg + 2);
-      lmax = number(iarg + 3);
-      hmax = number(iarg + 4);
-      if (nbins < 1)
-        error->all(FLERR, "fix bedload/wall: keyword 'histogram' needs nbins >= 1, got {}", nbins);
-      if (vmax <= 0.0 || lmax <= 0.0 || hmax <= 0.0)
-        error->all(FLERR,
-                   "fix bedload/wall: keyword 'histogram' needs vmax, lmax, hmax > 0, got {} {} {}",
-                   vmax, lmax, hmax);
+      nbins = static_cast<int>(BEDLOAD::integer_arg(lmp, kStyle, "histogram nbins", arg[iarg + 1],
+                                                    1, BEDLOAD::kMaxBins));
+      vmax = number(iarg + 2, "histogram vmax", histogram_range);
+      lmax = number(iarg + 3, "histogram lmax", histogram_range);
+      hmax = number(iarg + 4, "histogram hmax", histogram_range);
       vmax_set = lmax_set = hmax_set = true;
       iarg += 5;
     } else if (strcmp(keyword, "bedfile") == 0) {
       need("bedfile", 1, "file");
       bed_path = arg[iarg + 1];
+      if (bed_path.empty()) error->all(FLERR, "fix bedload/wall: keyword 'bedfile' needs a file");
       iarg += 2;
     } else if (strcmp(keyword, "events") == 0) {
       need("events", 2, "file every");
       events_path = arg[iarg + 1];
-      events_every = utils::inumeric(FLERR, arg[iarg + 2], false, lmp);
-      if (events_every < 1)
-        error->all(FLERR, "fix bedload/wall: keyword 'events' needs every >= 1, got {}",
-                   events_every);
+      if (events_path.empty())
+        error->all(FLERR, "fix bedload/wall: keyword 'events' needs a file, got ''");
+      events_every = static_cast<int>(
+          BEDLOAD::integer_arg(lmp, kStyle, "events every", arg[iarg + 2], 1, INT_MAX));
       iarg += 3;
     } else {
-      error->all(FLERR,
-                 "fix bedload/wall: unknown keyword '{}' (valid: plane, diameter, origin, sigma, "
-                 "restitution, coeffs, rest, maxcontacts, histogram, events, bedfile)",
-                 keyword);
+      error->all(FLERR, "fix bedload/wall: unknown keyword '{}' (valid: {})", keyword, kKeywords);
     }
   }
 
-  if (!coeff_file.empty()) {
-    read_coeffs(coeff_file, coeff_name);
-    coeffs_set = true;
-  }
+  if (restitution_given && !coeff_file.empty())
+    error->all(FLERR,
+               "fix bedload/wall: keywords 'restitution' and 'coeffs' both set the restitution "
+               "coefficients (restitution {} {}, coeffs {} {}); give one of them",
+               coeff_e, coeff_f, coeff_file, coeff_name);
+  if (!coeff_file.empty()) read_coeffs(coeff_file, coeff_name);
+  coeffs_set = restitution_given || !coeff_file.empty();
   if (!coeffs_set)
     error->all(FLERR,
                "fix bedload/wall: give the restitution coefficients: keyword "
@@ -233,10 +303,25 @@ void FixBedloadWall::parse_args(int narg, char **arg)
                  "fix bedload/wall: bed style {} is 2d only (a 3d bed needs a layer of bed "
                  "spheres, see the doc); use bed style flat in 3d",
                  style);
+  } else {
+    for (const char *only : {"origin", "bedfile"})
+      if (seen.count(only))
+        error->all(FLERR,
+                   "fix bedload/wall: keyword '{}' applies to bed styles regular and random only "
+                   "(the flat bed has no bed grains)",
+                   only);
   }
   if (sigma_set && bed_style != BED_RANDOM)
     error->all(FLERR, "fix bedload/wall: keyword 'sigma' applies to bed style random only");
   if (bed_style == BED_RANDOM && !sigma_set) height_sigma = bed_diameter / 3.0;
+  if (bed_style == BED_RANDOM && height_sigma > bed_diameter)
+    error->all(FLERR,
+               "fix bedload/wall: sigma must be at most the bed grain diameter d_b = {} (bed "
+               "grains whose heights differ by several diameters do not make a bed), got {}",
+               bed_diameter, height_sigma);
+  if (!bed_path.empty() && bed_path == events_path)
+    error->all(FLERR, "fix bedload/wall: keywords 'bedfile' and 'events' name the same file {}",
+               bed_path);
 
   if (plane >= domain->boxhi[1])
     error->all(FLERR, "fix bedload/wall: the bed plane y = {} is not below the top of the box ({})",
@@ -252,35 +337,125 @@ void FixBedloadWall::parse_args(int narg, char **arg)
 
 void FixBedloadWall::read_coeffs(const std::string &file, const std::string &name)
 {
-  double values[3] = {0.0, 0.0, 0.0};    // found, e, f
-  if (comm->me == 0) {
-    FILE *fp = utils::open_potential(file, lmp, nullptr);
-    if (!fp)
-      error->one(FLERR, "fix bedload/wall: cannot open coeffs file {}: {}", file,
-                 utils::getsyserror());
-    char line[512];
-    while (fgets(line, sizeof(line), fp)) {
-      char *hash = strchr(line, '#');
-      if (hash) *hash = '\0';
-      char entry[256];
-      double e, f;
-      if (sscanf(line, "%255s %lf %lf", entry, &e, &f) == 3 && name == entry) {
-        values[0] = 1.0;
-        values[1] = e;
-        values[2] = f;
-        break;
-      }
+  double values[2] = {0.0, 0.0};    // e, f
+  std::string problem;
+  if (comm->me == 0) problem = find_coeffs(file, name, values);
+  stop_on_problem(problem);
+  MPI_Bcast(values, 2, MPI_DOUBLE, 0, world);
+  coeff_e = values[0];
+  coeff_f = values[1];
+}
+
+// On rank 0: the values e f of set `name` in coeffs file `file`, or what is wrong. Every line
+// holding the set is checked: two values, each a finite number from 0 to 1; one such line.
+std::string FixBedloadWall::find_coeffs(const std::string &file, const std::string &name,
+                                        double *values)
+{
+  const std::string path = utils::get_potential_file_path(file);
+  if (path.empty())
+    return fmt::format("fix bedload/wall: cannot open coeffs file {}: {}", file,
+                       utils::getsyserror());
+  struct stat info;
+  if (stat(path.c_str(), &info) == 0 && S_ISDIR(info.st_mode))
+    return fmt::format("fix bedload/wall: coeffs file {} is a directory, not a file of lines "
+                       "'name e f'",
+                       path);
+  FILE *fp = utils::open_potential(file, lmp, nullptr);
+  if (!fp)
+    return fmt::format("fix bedload/wall: cannot open coeffs file {}: {}", file,
+                       utils::getsyserror());
+
+  const BEDLOAD::Range unit = BEDLOAD::between(0.0, 1.0);
+  const char *const names[2] = {"e (tangential restitution)", "f (normal restitution)"};
+  std::string problem, line;
+  long number = 0, found_at = 0;
+  char chunk[512];
+  bool reading = true;
+  while (reading && problem.empty()) {
+    // one whole line, however long
+    line.clear();
+    bool complete = false;
+    while (!complete && fgets(chunk, sizeof(chunk), fp)) {
+      line += chunk;
+      complete = !line.empty() && line.back() == '\n';
     }
-    fclose(fp);
+    if (line.empty()) break;
+    reading = complete;
+    number++;
+    const size_t hash = line.find('#');
+    const std::vector<std::string> words =
+        utils::split_words(hash == std::string::npos ? line : line.substr(0, hash));
+    if (words.empty() || words[0] != name) continue;
+    if (found_at)
+      problem = fmt::format("fix bedload/wall: coeffs file {} has coefficient set '{}' twice, "
+                            "lines {} and {}; keep one",
+                            path, name, found_at, number);
+    else if (words.size() != 3)
+      problem = fmt::format("fix bedload/wall: coeffs file {} line {}: coefficient set '{}' "
+                            "needs 2 values 'e f', got {}",
+                            path, number, name, words.size() - 1);
+    for (int k = 0; k < 2 && problem.empty(); k++)
+      if (!file_number(words[k + 1], unit, values[k]))
+        problem = fmt::format("fix bedload/wall: coeffs file {} line {}: coefficient set '{}': "
+                              "{} must be {}, got '{}'",
+                              path, number, name, names[k], unit.text(), words[k + 1]);
+    found_at = number;
   }
-  MPI_Bcast(values, 3, MPI_DOUBLE, 0, world);
-  if (values[0] == 0.0)
-    error->all(FLERR, "fix bedload/wall: no coefficient set '{}' in coeffs file {}", name, file);
-  coeff_e = values[1];
-  coeff_f = values[2];
-  if (coeff_e < 0.0 || coeff_e > 1.0 || coeff_f < 0.0 || coeff_f > 1.0)
-    error->all(FLERR, "fix bedload/wall: coefficient set '{}' in {} has e or f outside [0, 1]",
-               name, file);
+  if (problem.empty() && ferror(fp))
+    problem =
+        fmt::format("fix bedload/wall: cannot read coeffs file {}: {}", path, utils::getsyserror());
+  fclose(fp);
+  if (problem.empty() && !found_at)
+    problem = fmt::format("fix bedload/wall: no coefficient set '{}' in coeffs file {} (lines "
+                          "'name e f')",
+                          name, path);
+  return problem;
+}
+
+/* ----------------------------------------------------------------------
+   histogram counts: nbins (bounded by kMaxBins) per quantity; running out of memory on
+   any rank is an error on all
+------------------------------------------------------------------------- */
+
+void FixBedloadWall::allocate_histograms()
+{
+  const size_t size = static_cast<size_t>(NQ) * nbins;
+  if (!allocated_everywhere(world, [&] {
+        histogram.assign(size, 0.0);
+        reduced_histogram.assign(size, 0.0);
+      }))
+    error->all(FLERR,
+               "fix bedload/wall: out of memory for the histograms of keyword 'histogram' with "
+               "nbins {} ({:.0f} MB per rank); use fewer bins",
+               nbins, 2.0 * size * sizeof(double) / 1e6);
+}
+
+/* ----------------------------------------------------------------------
+   the event file, opened on rank 0 with its header written through at once (a file
+   that cannot be written is an error at the fix command, not at the end of a run)
+------------------------------------------------------------------------- */
+
+void FixBedloadWall::open_events()
+{
+  std::string problem;
+  if (comm->me == 0) {
+    events_fp = fopen(events_path.c_str(), "w");
+    if (!events_fp) {
+      problem = fmt::format("fix bedload/wall: cannot open events file {}: {}", events_path,
+                            utils::getsyserror());
+    } else if (fputs("# fix bedload/wall events. Contact rows:\n"
+                     "# c step time id x y alpha u_in v_in u_out v_out angle_in angle_out\n"
+                     "# Hop rows (one bed contact, or lift-off, to the next):\n"
+                     "# h step time id x_start length height duration\n",
+                     events_fp) < 0 ||
+               fflush(events_fp) != 0) {
+      problem = fmt::format("fix bedload/wall: cannot write events file {}: {}", events_path,
+                            utils::getsyserror());
+      fclose(events_fp);
+      events_fp = nullptr;
+    }
+  }
+  stop_on_problem(problem);
 }
 
 /* ----------------------------------------------------------------------
@@ -297,6 +472,11 @@ void FixBedloadWall::build_bed()
     error->all(FLERR, "fix bedload/wall: bed style regular/random needs a periodic x boundary");
   const double length = domain->xprd;
   const double count = length / bed_diameter;
+  if (!(count <= static_cast<double>(kMaxBedGrains)))
+    error->all(FLERR,
+               "fix bedload/wall: the bed would have L/d_b = {} grains (periodic length L = {}, "
+               "diameter d_b = {}); at most {}: give a larger diameter d_b",
+               count, length, bed_diameter, kMaxBedGrains);
   const long n = std::lround(count);
   if (n < 1 || std::fabs(count - n) > 1e-9 * count)
     error->all(FLERR,
@@ -304,17 +484,26 @@ void FixBedloadWall::build_bed()
                "grain diameters d_b ({}): L/d_b = {}",
                length, bed_diameter, count);
   if (!origin_set) origin = domain->boxlo[0] + 0.5 * bed_diameter;
-  std::vector<double> heights(n, 0.0);
-  if (bed_style == BED_RANDOM)
-    heights = BEDLOAD::random_bed_heights(n, height_sigma, static_cast<std::uint64_t>(seed));
+  std::vector<double> heights;
+  if (!allocated_everywhere(world, [&] {
+        heights.assign(n, 0.0);
+        if (bed_style == BED_RANDOM)
+          heights = BEDLOAD::random_bed_heights(n, height_sigma, static_cast<std::uint64_t>(seed));
+      }))
+    error->all(FLERR,
+               "fix bedload/wall: out of memory for the {} bed grains (L/d_b); give a "
+               "larger diameter d_b",
+               n);
   // the bed spacing is length / n, equal to d_b to within the check above
   bed_row = BEDLOAD::BedRow(origin, length / n, plane, 0.5 * bed_diameter, heights);
 
   // every rank must hold the same bed: compare the heights' sum and sum of squares
   double local[2] = {0.0, 0.0};
+  double highest = 0.0;
   for (double h : heights) {
     local[0] += h;
     local[1] += h * h;
+    highest = std::max(highest, h);
   }
   double low[2], high[2];
   MPI_Allreduce(local, low, 2, MPI_DOUBLE, MPI_MIN, world);
@@ -322,19 +511,47 @@ void FixBedloadWall::build_bed()
   if (low[0] != high[0] || low[1] != high[1])
     error->all(FLERR, "fix bedload/wall: the random bed differs between MPI ranks");
 
-  if (!bed_path.empty() && comm->me == 0) {
+  const double top = plane + highest + 0.5 * bed_diameter;
+  if (top >= domain->boxhi[1])
+    error->all(FLERR,
+               "fix bedload/wall: the top of the bed (y = {}: plane {}, highest bed grain centre "
+               "{} above it, radius {}) is not below the top of the box ({})",
+               top, plane, highest, 0.5 * bed_diameter, domain->boxhi[1]);
+
+  if (!bed_path.empty()) write_bedfile(n);
+}
+
+// the bed grain centres, written on rank 0 in blocks, every write checked
+void FixBedloadWall::write_bedfile(long n)
+{
+  std::string problem;
+  if (comm->me == 0) {
     FILE *fp = fopen(bed_path.c_str(), "w");
-    if (!fp)
-      error->one(FLERR, "fix bedload/wall: cannot open bedfile {}: {}", bed_path,
-                 utils::getsyserror());
-    fmt::print(fp, "# fix bedload/wall bed grains: index x y (centre), diameter {:.17g}\n",
-               bed_diameter);
-    for (long k = 0; k < n; k++) {
-      const Vec3 c = bed_row.centre(k);
-      fmt::print(fp, "{} {:.17g} {:.17g}\n", k, c[0], c[1]);
+    if (!fp) {
+      problem = fmt::format("fix bedload/wall: cannot open bedfile {}: {}", bed_path,
+                            utils::getsyserror());
+    } else {
+      std::string text = fmt::format(
+          "# fix bedload/wall bed grains: index x y (centre), diameter {:.17g}\n", bed_diameter);
+      bool written = true;
+      for (long k = 0; k < n && written; k++) {
+        const Vec3 c = bed_row.centre(k);
+        text += fmt::format("{} {:.17g} {:.17g}\n", k, c[0], c[1]);
+        if (text.size() >= 65536 || k == n - 1) {
+          written = fwrite(text.data(), 1, text.size(), fp) == text.size();
+          text.clear();
+        }
+      }
+      written = written && fflush(fp) == 0;
+      if (!written)
+        problem = fmt::format("fix bedload/wall: cannot write bedfile {}: {}", bed_path,
+                              utils::getsyserror());
+      if (fclose(fp) != 0 && problem.empty())
+        problem = fmt::format("fix bedload/wall: cannot close bedfile {}: {}", bed_path,
+                              utils::getsyserror());
     }
-    fclose(fp);
   }
+  stop_on_problem(problem);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -389,6 +606,13 @@ void FixBedloadWall::setup(int /*vflag*/)
 {
   save_start_of_step();
   reduced_at = -1;
+  if (restart_time_pending) {
+    // the first run after read_restart: continue the event times of the run that wrote the
+    // file, unless the timestep was reset in between (the times then follow LAMMPS's)
+    restart_time_pending = false;
+    const double now = update->atime + (update->ntimestep - update->atimestep) * update->dt;
+    time_offset = update->ntimestep == restart_step ? restart_time - now : 0.0;
+  }
 }
 
 void FixBedloadWall::save_start_of_step()
@@ -599,7 +823,7 @@ void FixBedloadWall::record_contact(int i, double time, const Vec3 &at, const Ve
                                     v_out[1],
                                     angle_in,
                                     angle_out};
-  event_buffer.insert(event_buffer.end(), row, row + kEventFields);
+  buffer_event(row);
 }
 
 // grain i leaves the bed at x (wrapped), time on the fix's clock, centre height y
@@ -637,7 +861,20 @@ void FixBedloadWall::record_hop(int i, double time, double x_end)
                                     0.0,
                                     0.0,
                                     0.0};
-  event_buffer.insert(event_buffer.end(), row, row + kEventFields);
+  buffer_event(row);
+}
+
+// an event row kept until the next write (out of memory: an error, not a crash)
+void FixBedloadWall::buffer_event(const double *row)
+{
+  try {
+    event_buffer.insert(event_buffer.end(), row, row + kEventFields);
+  } catch (std::bad_alloc &) {
+    error->one(FLERR,
+               "fix bedload/wall: out of memory for {} buffered event rows of events file {}; "
+               "write them more often (keyword 'events', every {})",
+               event_buffer.size() / kEventFields, events_path, events_every);
+  }
 }
 
 void FixBedloadWall::add_sample(int quantity, double value, double low, double high)
@@ -654,8 +891,14 @@ void FixBedloadWall::add_sample(int quantity, double value, double low, double h
 double FixBedloadWall::lammps_time(double time_on_clock) const
 {
   const double step_start =
-      update->atime + (update->ntimestep - 1 - update->atimestep) * update->dt;
+      (update->atime + time_offset) + (update->ntimestep - 1 - update->atimestep) * update->dt;
   return step_start + (time_on_clock - clock);
+}
+
+// the event time of now (the end of the current step, or between runs)
+double FixBedloadWall::event_time_now() const
+{
+  return (update->atime + time_offset) + (update->ntimestep - update->atimestep) * update->dt;
 }
 
 double FixBedloadWall::unwrapped_x(int i, double x) const
@@ -741,7 +984,14 @@ void FixBedloadWall::flush_events()
 {
   const std::vector<double> all =
       BEDLOAD::gather_sorted_rows(world, event_buffer, kEventFields, {1, 2, 3, 0});
-  if (!events_fp) return;
+  std::string problem;
+  if (events_fp) problem = write_events(all);
+  stop_on_problem(problem);
+}
+
+// on rank 0: the gathered rows written and flushed; what went wrong, or nothing
+std::string FixBedloadWall::write_events(const std::vector<double> &all)
+{
   BEDLOAD::TextRows text;
   for (size_t r = 0; r < all.size() / kEventFields; r++) {
     const double *row = &all[r * kEventFields];
@@ -760,8 +1010,17 @@ void FixBedloadWall::flush_events()
     }
     text.end_row();
   }
-  text.write(events_fp);
-  fflush(events_fp);
+  const std::string &block = text.str();
+  if ((block.empty() || fwrite(block.data(), 1, block.size(), events_fp) == block.size()) &&
+      fflush(events_fp) == 0)
+    return std::string();
+  const std::string problem =
+      fmt::format("fix bedload/wall: cannot write events file {}: {} (events of steps up to {} "
+                  "are lost)",
+                  events_path, utils::getsyserror(), update->ntimestep);
+  fclose(events_fp);    // nothing more is written to it
+  events_fp = nullptr;
+  return problem;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -862,32 +1121,68 @@ double FixBedloadWall::compute_array(int row, int column)
 
 void FixBedloadWall::write_restart(FILE *fp)
 {
-  std::vector<double> list(2 + NSUM + histogram.size());
-  std::vector<double> local(list.size(), 0.0);
-  local[0] = nbins;
-  std::copy(sums, sums + NSUM, local.begin() + 1);
-  std::copy(histogram.begin(), histogram.end(), local.begin() + 1 + NSUM);
-  MPI_Reduce(local.data() + 1, list.data() + 1, static_cast<int>(list.size()) - 2, MPI_DOUBLE,
-             MPI_SUM, 0, world);
-  list[0] = nbins;
-  list.back() = clock;
+  // layout (version 2): -2, nbins, sums, histogram counts, clock, event time, step
+  const size_t head = 2, counts = NSUM + histogram.size();
+  std::vector<double> list, local;
+  if (!allocated_everywhere(world, [&] {
+        list.assign(head + counts + 3, 0.0);
+        local.assign(counts, 0.0);
+      }))
+    error->all(FLERR, "fix bedload/wall: out of memory for the restart state ({} histogram bins)",
+               nbins);
+  std::copy(sums, sums + NSUM, local.begin());
+  std::copy(histogram.begin(), histogram.end(), local.begin() + NSUM);
+  MPI_Reduce(local.data(), list.data() + head, static_cast<int>(counts), MPI_DOUBLE, MPI_SUM, 0,
+             world);
+  list[0] = -kRestartVersion;
+  list[1] = nbins;
+  list[head + counts] = clock;
+  list[head + counts + 1] = event_time_now();
+  list[head + counts + 2] = static_cast<double>(update->ntimestep);
+  std::string problem;
   if (comm->me == 0) {
     const int size = static_cast<int>(list.size() * sizeof(double));
-    fwrite(&size, sizeof(int), 1, fp);
-    fwrite(list.data(), sizeof(double), list.size(), fp);
+    if (fwrite(&size, sizeof(int), 1, fp) != 1 ||
+        fwrite(list.data(), sizeof(double), list.size(), fp) != list.size())
+      problem = fmt::format("fix bedload/wall: cannot write its state to the restart file: {}",
+                            utils::getsyserror());
   }
+  stop_on_problem(problem);
 }
 
+// Reads layout 2 and layout 1 (no version field: nbins first, no event time; the event
+// times of the restarted run then start from LAMMPS's time, 0 on 29Sep2021).
 void FixBedloadWall::restart(char *buf)
 {
   const auto *list = reinterpret_cast<const double *>(buf);
-  if (static_cast<int>(list[0]) != nbins)
-    error->all(FLERR, "fix bedload/wall: restart file has {} histogram bins, the command {}",
-               static_cast<int>(list[0]), nbins);
-  clock = list[1 + NSUM + histogram.size()];
+  size_t head = 1;
+  bool has_time = false;
+  if (list[0] < 0.0) {
+    const double version = -list[0];
+    if (version != kRestartVersion)
+      error->all(FLERR,
+                 "fix bedload/wall: the restart file holds this fix's state in layout version "
+                 "{}; this build reads versions 1 and {}",
+                 version, kRestartVersion);
+    head = 2;
+    has_time = true;
+  }
+  const double file_bins = list[head - 1];
+  if (file_bins != nbins)
+    error->all(FLERR,
+               "fix bedload/wall: restart file has {} histogram bins, the command {}: give "
+               "'histogram {} ...' as in the run that wrote it",
+               file_bins, nbins, file_bins);
+  const double *tail = list + head + NSUM + histogram.size();
+  clock = tail[0];
+  if (has_time) {
+    restart_time = tail[1];
+    restart_step = static_cast<bigint>(tail[2]);
+    restart_time_pending = true;
+  }
   if (comm->me != 0) return;    // the totals live on rank 0; the others start from zero
-  std::copy(list + 1, list + 1 + NSUM, sums);
-  std::copy(list + 1 + NSUM, list + 1 + NSUM + histogram.size(), histogram.begin());
+  std::copy(list + head, list + head + NSUM, sums);
+  std::copy(list + head + NSUM, list + head + NSUM + histogram.size(), histogram.begin());
 }
 
 /* ----------------------------------------------------------------------

@@ -126,6 +126,13 @@ class FixBedloadWall : public FixBedloadPerAtom {
   double reduced_step[4];    // resting, contacts, projected, max contacts (last step)
   bigint reduced_at;         // timestep of the last reduction (-1: none)
   double clock;              // simulated time since the fix was defined (survives restart)
+  // event times: LAMMPS's time plus time_offset, which a restart sets so that the times of a
+  // restarted run continue those of the run that wrote the file (29Sep2021 restart files do
+  // not hold LAMMPS's time); restart_time/step: the event time and step the file was written at
+  double time_offset;
+  bool restart_time_pending;
+  double restart_time;
+  bigint restart_step;
 
   // bed grain file and event file
   std::string bed_path;
@@ -136,6 +143,11 @@ class FixBedloadWall : public FixBedloadPerAtom {
 
   void parse_args(int narg, char **arg);
   void read_coeffs(const std::string &file, const std::string &name);
+  std::string find_coeffs(const std::string &file, const std::string &name, double *values);
+  void allocate_histograms();
+  void open_events();
+  void write_bedfile(long n);
+  void stop_on_problem(const std::string &problem_on_root);
   void build_bed();
   void save_start_of_step();
   template <class BED> void resolve_contacts(const BED &bed);
@@ -149,8 +161,11 @@ class FixBedloadWall : public FixBedloadPerAtom {
   void add_sample(int quantity, double value, double low, double high);
   void reduce();
   void flush_events();
+  std::string write_events(const std::vector<double> &rows);
+  void buffer_event(const double *row);
   double unwrapped_x(int i, double x) const;
   double lammps_time(double time_on_clock) const;
+  double event_time_now() const;
 };
 
 }    // namespace LAMMPS_NS

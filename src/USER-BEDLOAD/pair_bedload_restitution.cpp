@@ -16,6 +16,7 @@
 #include "pair_bedload_restitution.h"
 
 #include "atom.h"
+#include "bedload_args.h"
 #include "bedload_common.h"
 #include "bedload_compat.h"
 #include "comm.h"
@@ -51,6 +52,9 @@ constexpr double kNoEvent = std::numeric_limits<double>::infinity();
 constexpr double kSeparateKey = 2.0;    // push-aparts (keys in [2, 3)) after every collision
 constexpr int kDefaultRounds = 10;
 constexpr int kDefaultIterations = 1000;
+// upper ends of the keywords' integers (each round and each sweep is work of every step)
+constexpr long long kMaxRounds = 1000000000;
+constexpr long long kMaxIterations = 1000000;
 // pairs closer than (1 + kNearGap)(r_i + r_j) at the end of the rounds enter the solve as
 // resting contacts, so that its impulses cannot drive touching grains into each other
 constexpr double kNearGap = 0.01;
@@ -136,80 +140,78 @@ void PairBedloadRestitution::allocate()
 }
 
 /* ----------------------------------------------------------------------
-   pair_style bedload/restitution [rounds N] [tolerance t]
+   pair_style bedload/restitution [rounds N] [tolerance t] [frozen group-ID]
+     [solve yes/no] [iterations N] [rest auto/v]
+   A keyword left out keeps its value (the default, or what a restart file or an
+   earlier pair_style command of this style set).
 ------------------------------------------------------------------------- */
 
 void PairBedloadRestitution::settings(int narg, char **arg)
 {
+  static const char *const kStyle = "pair bedload/restitution";
+  // each keyword and what its value must be
+  static const struct {
+    const char *name, *needs;
+  } kKeywords[] = {{"rounds", "an integer N >= 1"},
+                   {"tolerance", "a fraction 0 <= t < 0.5"},
+                   {"frozen", "a group ID"},
+                   {"solve", "yes or no"},
+                   {"iterations", "an integer N >= 1"},
+                   {"rest", "auto or a speed >= 0"}};
+  std::vector<std::string> given;
   int iarg = 0;
-  auto need_value = [&](const char *keyword, const char *what) {
-    if (iarg + 1 >= narg)
-      error->all(FLERR, "pair bedload/restitution: keyword '{}' needs {}", keyword, what);
-  };
   while (iarg < narg) {
-    if (strcmp(arg[iarg], "rounds") == 0) {
-      need_value("rounds", "a value");
-      max_rounds = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
-      if (max_rounds < 1)
-        error->all(FLERR, "pair bedload/restitution: keyword 'rounds' needs N >= 1, got {}",
-                   max_rounds);
-      iarg += 2;
-    } else if (strcmp(arg[iarg], "tolerance") == 0) {
-      need_value("tolerance", "a value");
-      overlap_tolerance = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-      if (overlap_tolerance < 0.0 || overlap_tolerance >= 0.5)
-        error->all(FLERR,
-                   "pair bedload/restitution: keyword 'tolerance' needs 0 <= t < 0.5 (a "
-                   "fraction of r_i + r_j), got {}",
-                   overlap_tolerance);
-      iarg += 2;
-    } else if (strcmp(arg[iarg], "frozen") == 0) {
-      need_value("frozen", "a group ID");
-      const int igroup = group->find(arg[iarg + 1]);
+    const std::string keyword = arg[iarg];
+    const char *needs = nullptr;
+    for (const auto &known : kKeywords)
+      if (keyword == known.name) needs = known.needs;
+    if (!needs)
+      error->all(FLERR,
+                 "{}: unknown keyword '{}' (valid: rounds, tolerance, frozen, solve, iterations, "
+                 "rest)",
+                 kStyle, keyword);
+    if (std::find(given.begin(), given.end(), keyword) != given.end())
+      error->all(FLERR, "{}: keyword '{}' is given twice (give each keyword once)", kStyle,
+                 keyword);
+    given.push_back(keyword);
+    if (iarg + 1 >= narg) error->all(FLERR, "{}: keyword '{}' needs {}", kStyle, keyword, needs);
+    const char *value = arg[iarg + 1];
+    if (keyword == "rounds") {
+      max_rounds = static_cast<int>(
+          BEDLOAD::integer_arg(lmp, kStyle, "keyword 'rounds'", value, 1, kMaxRounds));
+    } else if (keyword == "tolerance") {
+      // a fraction of r_i + r_j: below one half, so that a pushed-apart pair is apart
+      overlap_tolerance =
+          BEDLOAD::number_arg(lmp, kStyle, "keyword 'tolerance' (a fraction of r_i + r_j)", value,
+                              {0.0, 0.5, false, true});
+    } else if (keyword == "frozen") {
+      const int igroup = group->find(value);
       if (igroup < 0)
-        error->all(FLERR, "pair bedload/restitution: group '{}' for keyword 'frozen' not found",
-                   arg[iarg + 1]);
+        error->all(FLERR, "{}: group '{}' for keyword 'frozen' not found (define it first)", kStyle,
+                   value);
+      frozen_group = value;
       frozen_groupbit = group->bitmask[igroup];
-      iarg += 2;
-    } else if (strcmp(arg[iarg], "solve") == 0) {
-      need_value("solve", "yes or no");
-      const std::string value = arg[iarg + 1];
-      if (value == "yes" || value == "on")
+    } else if (keyword == "solve") {
+      const std::string choice = value;
+      if (choice == "yes" || choice == "on")
         solve_enabled = true;
-      else if (value == "no" || value == "off")
+      else if (choice == "no" || choice == "off")
         solve_enabled = false;
       else
-        error->all(FLERR, "pair bedload/restitution: keyword 'solve' needs yes or no, got '{}'",
-                   value);
-      iarg += 2;
-    } else if (strcmp(arg[iarg], "iterations") == 0) {
-      need_value("iterations", "a value");
-      max_iterations = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
-      if (max_iterations < 1 || max_iterations > 1000000)
-        error->all(FLERR,
-                   "pair bedload/restitution: keyword 'iterations' needs 1 <= N <= 1000000, got {}",
-                   arg[iarg + 1]);
-      iarg += 2;
-    } else if (strcmp(arg[iarg], "rest") == 0) {
-      need_value("rest", "auto or a speed");
-      if (strcmp(arg[iarg + 1], "auto") == 0) {
+        error->all(FLERR, "{}: keyword 'solve' needs yes or no, got '{}'", kStyle, choice);
+    } else if (keyword == "iterations") {
+      max_iterations = static_cast<int>(
+          BEDLOAD::integer_arg(lmp, kStyle, "keyword 'iterations'", value, 1, kMaxIterations));
+    } else if (keyword == "rest") {
+      if (strcmp(value, "auto") == 0) {
         rest_auto = true;
       } else {
+        rest_speed_set = BEDLOAD::number_arg(lmp, kStyle, "keyword 'rest' (auto, or a speed)",
+                                             value, BEDLOAD::non_negative());
         rest_auto = false;
-        rest_speed_set = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-        if (!(rest_speed_set >= 0.0) || !std::isfinite(rest_speed_set))
-          error->all(FLERR,
-                     "pair bedload/restitution: keyword 'rest' needs auto or a finite speed >= 0, "
-                     "got {}",
-                     arg[iarg + 1]);
       }
-      iarg += 2;
-    } else {
-      error->all(FLERR,
-                 "pair bedload/restitution: unknown keyword '{}' (valid: rounds, tolerance, "
-                 "frozen, solve, iterations, rest)",
-                 arg[iarg]);
     }
+    iarg += 2;
   }
 }
 
@@ -219,24 +221,17 @@ void PairBedloadRestitution::settings(int narg, char **arg)
 
 void PairBedloadRestitution::coeff(int narg, char **arg)
 {
+  static const char *const kStyle = "pair bedload/restitution";
   if (narg != 4)
-    error->all(FLERR, "pair_coeff for pair bedload/restitution needs I J e_p f_p, got {} values",
-               narg);
+    error->all(FLERR, "pair_coeff for {} needs I J e_p f_p, got {} values", kStyle, narg);
   if (!allocated) allocate();
   int ilo, ihi, jlo, jhi;
   utils::bounds(FLERR, arg[0], 1, atom->ntypes, ilo, ihi, error);
   utils::bounds(FLERR, arg[1], 1, atom->ntypes, jlo, jhi, error);
-  const double e = utils::numeric(FLERR, arg[2], false, lmp);
-  const double f = utils::numeric(FLERR, arg[3], false, lmp);
-  if (e < 0.0 || e > 1.0)
-    error->all(FLERR,
-               "pair bedload/restitution: e_p (tangential restitution) must be between 0 and 1, "
-               "got {}",
-               e);
-  if (f < 0.0 || f > 1.0)
-    error->all(FLERR,
-               "pair bedload/restitution: f_p (normal restitution) must be between 0 and 1, got {}",
-               f);
+  const double e = BEDLOAD::number_arg(lmp, kStyle, "pair_coeff e_p (tangential restitution)",
+                                       arg[2], BEDLOAD::between(0.0, 1.0));
+  const double f = BEDLOAD::number_arg(lmp, kStyle, "pair_coeff f_p (normal restitution)", arg[3],
+                                       BEDLOAD::between(0.0, 1.0));
   int count = 0;
   for (int i = ilo; i <= ihi; i++)
     for (int j = std::max(jlo, i); j <= jhi; j++) {
@@ -245,7 +240,9 @@ void PairBedloadRestitution::coeff(int narg, char **arg)
       setflag[i][j] = 1;
       count++;
     }
-  if (count == 0) error->all(FLERR, "pair bedload/restitution: pair_coeff sets no type pair");
+  if (count == 0)
+    error->all(FLERR, "{}: pair_coeff {} {} sets no type pair (give I <= J)", kStyle, arg[0],
+               arg[1]);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -273,6 +270,19 @@ void PairBedloadRestitution::init_style()
     local[atom->type[i]] = std::max(local[atom->type[i]], atom->radius[i]);
   MPI_Allreduce(local.data(), maxrad, ntypes + 1, MPI_DOUBLE, MPI_MAX, world);
 
+  check_grains();
+  if (!frozen_group.empty()) {
+    // the group of the keyword, as it is now (the ID must still name a group)
+    const int igroup = group->find(frozen_group);
+    if (igroup < 0)
+      error->all(FLERR,
+                 "pair bedload/restitution: group '{}' of keyword 'frozen' no longer exists "
+                 "(define it again, or give pair_style without 'frozen')",
+                 frozen_group);
+    frozen_groupbit = group->bitmask[igroup];
+    check_frozen_not_moved();
+  }
+
   // same inertial mass as fix bedload/drag: m + C_M rho V; the bed, for squeezed grains
   inertia_rho = inertia_cm = gravity = 0.0;
   wall = nullptr;
@@ -294,6 +304,63 @@ void PairBedloadRestitution::init_style()
     } else if (strcmp(fix->style, "bedload/collisions") == 0 && !stats) {
       stats = static_cast<FixBedloadCollisions *>(fix);
     }
+  }
+}
+
+/* ----------------------------------------------------------------------
+   every grain a sphere of finite, positive radius and mass: contact distances,
+   normals and inertial masses divide by them
+------------------------------------------------------------------------- */
+
+void PairBedloadRestitution::check_grains()
+{
+  const double *radius = atom->radius;
+  const double *rmass = atom->rmass;
+  const tagint *tag = atom->tag;
+  // the lowest atom ID of a bad grain, over all ranks (MAXTAGINT: none)
+  tagint local[2] = {MAXTAGINT, MAXTAGINT}, all[2] = {MAXTAGINT, MAXTAGINT};
+  for (int i = 0; i < atom->nlocal; i++) {
+    if (!(std::isfinite(radius[i]) && radius[i] > 0.0)) local[0] = std::min(local[0], tag[i]);
+    if (!(std::isfinite(rmass[i]) && rmass[i] > 0.0)) local[1] = std::min(local[1], tag[i]);
+  }
+  MPI_Allreduce(local, all, 2, MPI_LMP_TAGINT, MPI_MIN, world);
+  if (all[0] != MAXTAGINT)
+    error->all(FLERR,
+               "pair bedload/restitution: every grain needs a finite diameter > 0 (set ... "
+               "diameter), atom {} has none",
+               all[0]);
+  if (all[1] != MAXTAGINT)
+    error->all(FLERR,
+               "pair bedload/restitution: every grain needs a finite mass > 0 (set ... density "
+               "or mass), atom {} has none",
+               all[1]);
+}
+
+/* ----------------------------------------------------------------------
+   frozen grains have infinite mass in collisions and never move: a fix
+   bedload/drag that integrates some of them contradicts that
+------------------------------------------------------------------------- */
+
+void PairBedloadRestitution::check_frozen_not_moved()
+{
+  const int *mask = atom->mask;
+  for (int f = 0; f < modify->nfix; f++) {
+    Fix *fix = modify->fix[f];
+    if (strcmp(fix->style, "bedload/drag") != 0) continue;
+    const int both = frozen_groupbit | fix->groupbit;
+    bigint local = 0, shared = 0;
+    for (int i = 0; i < atom->nlocal; i++)
+      if ((mask[i] & both) == both) local++;
+    MPI_Allreduce(&local, &shared, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+    if (shared > 0)
+      error->all(FLERR,
+                 "pair bedload/restitution: {} grain(s) of the frozen group '{}' (keyword "
+                 "'frozen': infinite mass, never moved) are in group '{}' of fix bedload/drag "
+                 "'{}', which moves them: give fix {} a group without the frozen grains{}",
+                 shared, frozen_group, group->names[fix->igroup], fix->id, fix->id,
+                 frozen_group == "all"
+                     ? " and 'frozen' a group of bed grains only"
+                     : " (e.g. 'group mobile subtract all " + frozen_group + "')");
   }
 }
 
@@ -1177,6 +1244,13 @@ void PairBedloadRestitution::read_restart_settings(FILE *fp)
   }
   MPI_Bcast(&max_rounds, 1, MPI_INT, 0, world);
   MPI_Bcast(&overlap_tolerance, 1, MPI_DOUBLE, 0, world);
+  if (max_rounds < 1 || max_rounds > kMaxRounds)
+    error->all(FLERR,
+               "pair bedload/restitution: the restart file holds rounds {}, not an integer from 1 "
+               "to {} (a damaged or foreign restart file)",
+               max_rounds, kMaxRounds);
+  BEDLOAD::check_value(lmp, "pair bedload/restitution", "the restart file's tolerance",
+                       overlap_tolerance, {0.0, 0.5, false, true});
 }
 
 void PairBedloadRestitution::write_restart(FILE *fp)
@@ -1208,6 +1282,10 @@ void PairBedloadRestitution::read_restart(FILE *fp)
         }
         MPI_Bcast(&e_p[i][j], 1, MPI_DOUBLE, 0, world);
         MPI_Bcast(&f_p[i][j], 1, MPI_DOUBLE, 0, world);
+        BEDLOAD::check_value(lmp, "pair bedload/restitution", "the restart file's e_p", e_p[i][j],
+                             BEDLOAD::between(0.0, 1.0));
+        BEDLOAD::check_value(lmp, "pair bedload/restitution", "the restart file's f_p", f_p[i][j],
+                             BEDLOAD::between(0.0, 1.0));
       }
     }
 }

@@ -22,6 +22,7 @@ PairStyle(bedload/restitution,PairBedloadRestitution);
 #include "bedload_kernels.h"
 
 #include <cstdint>
+#include <string>
 #include <unordered_map>
 #include <vector>
 
@@ -74,8 +75,11 @@ class PairBedloadRestitution : public Pair {
   double *changed;
   int *recompute;    // local grains: looks for its best event again this round
   int nmax_work;
-  double total_collisions;    // since the pair style was defined (this rank's share)
-  int frozen_groupbit;        // grains of infinite mass (a bed of frozen grains), 0: none
+  double total_collisions;     // since the pair style was defined (this rank's share)
+  int frozen_groupbit;         // grains of infinite mass (a bed of frozen grains), 0: none
+  std::string frozen_group;    // its group ID (keyword frozen), empty: none
+  void check_frozen_not_moved();
+  void check_grains();
   bool frozen(int i) const { return (atom->mask[i] & frozen_groupbit) != 0; }
   int comm_mode;    // what forward communication sends (COMM_* in the .cpp)
 

@@ -323,10 +323,11 @@ print "SECOND $(step)"
 
 @pytest.mark.parametrize("line, fragment", [
     ("fix conv all bedload/converge 10 prof profile 3", "keyword 'pdf' is required"),
-    ("fix conv all bedload/converge 0 prof pdf 2", "block length N must be >= 1"),
-    ("fix conv all bedload/converge 10 prof pdf 0", "keyword 'pdf' needs a column >= 1"),
-    ("fix conv all bedload/converge 10 prof pdf 2 tolerance 0", "needs a value > 0"),
-    ("fix conv all bedload/converge 10 prof pdf 2 blocks 0", "needs a count >= 1"),
+    ("fix conv all bedload/converge 0 prof pdf 2", "block length N must be an integer from 1"),
+    ("fix conv all bedload/converge 10 prof pdf 0", "keyword 'pdf' column must be an integer from 1"),
+    ("fix conv all bedload/converge 10 prof pdf 2 tolerance 0", "must be a number > 0 and <= 2"),
+    ("fix conv all bedload/converge 10 prof pdf 2 blocks 0",
+     "keyword 'blocks' count k must be an integer from 1"),
     ("fix conv all bedload/converge 10 prof pdf 2 stop maybe", "needs yes or no"),
     ("fix conv all bedload/converge 10 prof pdf 2 colour red", "unknown keyword 'colour'"),
     ("fix conv all bedload/converge 10 nothere pdf 2", "no fix with ID nothere"),

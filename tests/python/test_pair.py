@@ -311,14 +311,16 @@ create_atoms 2 single 6 5 0
 SPHERE = "set type * diameter 0.5\nset type * density 2.6"
 PAIR_BAD = [
     ("e-above-1", "pair_style bedload/restitution\npair_coeff * * 1.2 0.8",
-     "e_p (tangential restitution) must be between 0 and 1, got 1.2"),
+     "e_p (tangential restitution) must be a number from 0 to 1, got '1.2'"),
     ("f-below-0", "pair_style bedload/restitution\npair_coeff * * 0.8 -0.1",
-     "f_p (normal restitution) must be between 0 and 1"),
+     "f_p (normal restitution) must be a number from 0 to 1"),
     ("coeff-count", "pair_style bedload/restitution\npair_coeff * * 0.8", "needs I J e_p f_p"),
     ("missing-coeffs", "pair_style bedload/restitution\npair_coeff 1 1 0.8 0.8\nrun 0",
      "All pair coeffs are not set"),
-    ("rounds", "pair_style bedload/restitution rounds 0", "needs N >= 1"),
-    ("tolerance", "pair_style bedload/restitution tolerance 0.7", "needs 0 <= t < 0.5"),
+    ("rounds", "pair_style bedload/restitution rounds 0",
+     "keyword 'rounds' must be an integer from 1 to 1000000000, got '0'"),
+    ("tolerance", "pair_style bedload/restitution tolerance 0.7",
+     "keyword 'tolerance' (a fraction of r_i + r_j) must be a number >= 0 and < 0.5, got '0.7'"),
     ("unknown", "pair_style bedload/restitution speed 3", "unknown keyword 'speed'"),
     ("collisions-without-pair", "pair_style zero 1.0\npair_coeff * *\n"
      "fix c all bedload/collisions\nrun 0", "needs pair_style bedload/restitution"),
