@@ -51,6 +51,34 @@ def thermo_table(out):
     return header, np.array(rows)
 
 
+# what a crash (not a LAMMPS error) leaves in the output of a run
+CRASH_MARKERS = ("terminate called", "Segmentation", "bad_alloc", "Aborted", "SIGABRT",
+                 "SIGSEGV", "Signal: ", "core dumped")
+
+
+def assert_clear_lammps_error(proc, fragment):
+    """The run stopped on a LAMMPS ERROR holding `fragment`, with LAMMPS's error exit
+    status 1 and no crash; returns the ERROR line."""
+    output = proc.stdout + proc.stderr
+    for crash in CRASH_MARKERS:
+        assert crash not in output, output[-3000:]
+    assert proc.returncode == 1, (proc.returncode, output[-3000:])
+    error = runner.lammps_error(output)
+    assert error is not None and fragment in error, (error, output[-3000:])
+    return error
+
+
+def edit_lines(base, changes):
+    """`base` with each (line prefix, new text) applied: the one line that starts with the
+    prefix is replaced by the new text (several lines, or none to delete it)."""
+    lines = base.splitlines()
+    for prefix, new in changes:
+        hits = [i for i, line in enumerate(lines) if line.startswith(prefix)]
+        assert len(hits) == 1, f"prefix {prefix!r} matches {len(hits)} lines"
+        lines[hits[0]:hits[0] + 1] = new.splitlines()
+    return "\n".join(lines) + "\n"
+
+
 def expect_lammps_error(which, script, fragment):
     """Run `script` with runner `which`; it must stop with an ERROR line holding `fragment`."""
     proc = runner.run(which, script, check=False, timeout=60)

@@ -11,6 +11,7 @@ from concurrent.futures import ThreadPoolExecutor
 import pytest
 
 from bedload import runner
+from conftest import assert_clear_lammps_error, edit_lines
 
 BASE = """units cgs
 dimension 2
@@ -47,14 +48,7 @@ RUNNER = "lmp_bedload"   # (bedload.runner.RUNNERS: every build reads the styles
 
 
 def edit(changes):
-    """BASE with each (line prefix, new text) applied: the one line that starts with the
-    prefix is replaced by the new text (several lines, or none to delete it)."""
-    lines = BASE.splitlines()
-    for prefix, new in changes:
-        hits = [i for i, line in enumerate(lines) if line.startswith(prefix)]
-        assert len(hits) == 1, f"prefix {prefix!r} matches {len(hits)} lines"
-        lines[hits[0]:hits[0] + 1] = new.splitlines()
-    return "\n".join(lines) + "\n"
+    return edit_lines(BASE, changes)
 
 
 def drag(args):
@@ -332,14 +326,8 @@ def table_runs(request, tmp_path_factory):
 
 
 def assert_clean_error(result, fragment):
-    proc, out = result
-    for crash in ("terminate called", "Segmentation", "SIGABRT", "SIGSEGV", "bad_alloc"):
-        assert crash not in out, out[-3000:]
-    assert proc.returncode == 1, f"exit status {proc.returncode}:\n{out[-3000:]}"
-    error = runner.lammps_error(out)
-    assert error is not None, out[-3000:]
+    error = assert_clear_lammps_error(result[0], fragment)
     assert "fix bedload/drag" in error or "fix bedload/converge" in error, error
-    assert fragment in error, error
     return error
 
 

@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 from bedload import runner
-from conftest import thermo_table
+from conftest import assert_clear_lammps_error, edit_lines, thermo_table
 
 # grain 1 (x = 4, vx = 10) and grain 2 (x = 6, vx = -10): contact (gap 1.5 at 20 cm/s) at
 # t = 0.075, in step 76; with e_p = f_p = 0.8 they leave at -8 and +8
@@ -54,14 +54,7 @@ TIMEOUT = 60
 
 
 def edit(changes, base=BASE):
-    """`base` with each (line prefix, new text) applied: the one line that starts with the
-    prefix is replaced by the new text (several lines, or none to delete it)."""
-    lines = base.splitlines()
-    for prefix, new in changes:
-        hits = [i for i, line in enumerate(lines) if line.startswith(prefix)]
-        assert len(hits) == 1, f"prefix {prefix!r} matches {len(hits)} lines"
-        lines[hits[0]:hits[0] + 1] = new.splitlines()
-    return "\n".join(lines) + "\n"
+    return edit_lines(base, changes)
 
 
 def pair(args):
@@ -247,10 +240,6 @@ BAD_MPI = ["rounds-overflow", "frozen-all-moved-by-drag", "histogram-bad-alloc",
            "events-dev-full", "collisions-twice", "one-diameter-zero", "coeff-missing-type-pair"]
 
 
-CRASHES = ("terminate called", "Segmentation fault", "std::bad_alloc", "Aborted", "SIGABRT",
-           "SIGSEGV", "Signal: ", "core dumped")
-
-
 @pytest.fixture(autouse=True)
 def _singleton_without_daemon(monkeypatch):
     """A run on one rank without mpirun (an MPI singleton) need not start Open MPI's
@@ -262,17 +251,6 @@ def run_script(tmp_path, text, nprocs=1, name="in.case"):
     path = tmp_path / name
     path.write_text(text)
     return runner.run("lmp_bedload", path, nprocs=nprocs, check=False, timeout=TIMEOUT)
-
-
-def assert_lammps_error(proc, fragment):
-    """Stopped by a LAMMPS ERROR holding `fragment`: exit status 1, no crash."""
-    output = proc.stdout + proc.stderr
-    for crash in CRASHES:
-        assert crash not in output, output[-3000:]
-    error = runner.lammps_error(output)
-    assert proc.returncode == 1, (proc.returncode, output[-3000:])
-    assert error is not None and fragment in error, output[-3000:]
-    return error
 
 
 def assert_ok(proc):
@@ -304,13 +282,13 @@ def test_the_table_is_large_enough():
 @pytest.mark.parametrize("case", BAD, ids=[c[0] for c in BAD])
 def test_bad_input_is_a_clear_error(tmp_path, case):
     _, changes, fragment = case
-    assert_lammps_error(run_script(tmp_path, edit(changes)), fragment)
+    assert_clear_lammps_error(run_script(tmp_path, edit(changes)), fragment)
 
 
 @pytest.mark.parametrize("name", BAD_MPI)
 def test_bad_input_is_a_clear_error_on_two_ranks(tmp_path, name):
     _, changes, fragment = [c for c in BAD if c[0] == name][0]
-    assert_lammps_error(run_script(tmp_path, edit(changes), nprocs=2), fragment)
+    assert_clear_lammps_error(run_script(tmp_path, edit(changes), nprocs=2), fragment)
 
 
 # ---------------------------------------------------------------- accepted inputs
@@ -377,7 +355,7 @@ def test_frozen_bed_error_names_both_on_two_ranks_with_grains_spread(tmp_path):
     over all ranks."""
     changes = pair("frozen bed") + [("create_atoms 2", "create_atoms 2 single 6 5 0\n"
                                      "create_atoms 2 single 9 5 0\ncreate_atoms 2 single 8 8 0")]
-    assert_lammps_error(run_script(tmp_path, edit(changes), nprocs=2),
+    assert_clear_lammps_error(run_script(tmp_path, edit(changes), nprocs=2),
                         PS + "3 grain(s) of the frozen group 'bed'")
 
 
@@ -459,7 +437,7 @@ def test_event_times_continue_after_a_restart(tmp_path, nprocs):
 
 def test_restart_with_other_bins_is_an_error(tmp_path):
     assert_ok(run_script(tmp_path, RESTART_FIRST, name="in.first"))
-    assert_lammps_error(run_script(tmp_path, RESTART_SECOND.format(nbins=20), name="in.second"),
+    assert_clear_lammps_error(run_script(tmp_path, RESTART_SECOND.format(nbins=20), name="in.second"),
                         FC + "the restart file's fix coll has 10 histogram bins, this command "
                         "20: give 'histogram 10 ...'")
 
@@ -480,6 +458,6 @@ def test_a_failed_write_during_the_run_is_an_error(tmp_path):
     proc = subprocess.run(runner.command("lmp_bedload", path, extra_args=("-log", "none")),
                           cwd=tmp_path, capture_output=True, text=True, timeout=TIMEOUT,
                           stdin=subprocess.DEVNULL, preexec_fn=limit, env=env)
-    assert_lammps_error(proc, FC + "cannot write events file events.txt: File too large")
+    assert_clear_lammps_error(proc, FC + "cannot write events file events.txt: File too large")
     assert "Step" in proc.stdout    # the run had started: the write failed at step 76
     assert (tmp_path / "events.txt").stat().st_size <= header

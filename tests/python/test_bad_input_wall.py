@@ -14,6 +14,7 @@ import pytest
 
 from bedload import runner
 from bedload.events import read_wall_events
+from conftest import assert_clear_lammps_error
 
 TIMEOUT = 60    # seconds for every run
 WORKERS = 6     # table runs at once: a run mostly waits for MPI to start, not for the CPU
@@ -326,14 +327,6 @@ def write_scene(folder, text):
     return path
 
 
-def assert_clear_error(proc, fragment):
-    out = proc.stdout + proc.stderr
-    error = runner.lammps_error(out)
-    assert "terminate called" not in out and "Segmentation" not in out, out[-3000:]
-    assert proc.returncode == 1, (proc.returncode, out[-3000:])
-    assert error is not None and fragment in error, (error, out[-3000:])
-
-
 def run_case(folder, text, nprocs):
     """The finished run, or the exception (a timeout: a hang) that stopped it."""
     try:
@@ -359,7 +352,7 @@ def table(tmp_path_factory):
 def check_case(result, fragment):
     if isinstance(result, Exception):
         raise result
-    assert_clear_error(result, fragment)
+    assert_clear_lammps_error(result, fragment)
 
 
 def test_table_is_large_and_ids_unique():
@@ -412,7 +405,7 @@ def test_events_file_filling_up_during_the_run_is_an_error(tmp_path):
     the run fails, which must be an error naming the file, not 13 lost lines."""
     text = script(wall(f"regular diameter 0.5 {RW} events ev.txt 1000"))
     proc = run_limited(tmp_path, text, resource.RLIMIT_FSIZE, 300)
-    assert_clear_error(proc, f"{S}: cannot write events file ev.txt: File too large")
+    assert_clear_lammps_error(proc, f"{S}: cannot write events file ev.txt: File too large")
     assert (tmp_path / "ev.txt").stat().st_size <= 300
 
 
@@ -425,7 +418,7 @@ def test_histogram_out_of_memory_is_an_error(tmp_path):
         pytest.skip("LAMMPS does not start in a 1 GB address space here")
     text = script(wall(f"regular diameter 0.5 {RW} histogram 10000000 100 10 10"))
     proc = run_limited(tmp_path, text, resource.RLIMIT_AS, limit)
-    assert_clear_error(proc, f"{S}: out of memory for the histograms of keyword 'histogram' "
+    assert_clear_lammps_error(proc, f"{S}: out of memory for the histograms of keyword 'histogram' "
                              "with nbins 10000000 (1280 MB per rank); use fewer bins")
 
 
@@ -442,7 +435,7 @@ run 10
 """
     (tmp_path / "in.second").write_text(second)
     proc = runner.run("lmp_bedload", tmp_path / "in.second", check=False, timeout=TIMEOUT)
-    assert_clear_error(proc, f"{S}: restart file has 50 histogram bins, the command 10: give "
+    assert_clear_lammps_error(proc, f"{S}: restart file has 50 histogram bins, the command 10: give "
                              "'histogram 50 ...'")
 
 
