@@ -42,6 +42,43 @@ inline double sphere_projected_area(double diameter)
 }
 
 // ---------------------------------------------------------------------
+// Inertia of a grain in the fluid (doc/model.md, Eq. 1): the fluid's properties as fix
+// bedload/drag folds them once per run, and the one inertial mass every style accelerates
+// grains with, m + C_M rho V (so a collision shares out the same mass the drag relaxes)
+// ---------------------------------------------------------------------
+
+struct FluidInertia {
+  double rho = 0.0;                      // fluid density (mass/length^3)
+  double added_mass_coeff = 0.0;         // C_M (dimensionless)
+  double gravity = 0.0;                  // g of the submerged weight, 0 when it is off
+  double added_mass_per_d3 = 0.0;        // C_M rho pi/6 (mass/length^3)
+  double displaced_mass_per_d3 = 0.0;    // rho pi/6 (mass/length^3)
+};
+
+inline FluidInertia fluid_inertia(double rho, double added_mass_coeff, double gravity)
+{
+  FluidInertia fluid;
+  fluid.rho = rho;
+  fluid.added_mass_coeff = added_mass_coeff;
+  fluid.gravity = gravity;
+  fluid.added_mass_per_d3 = added_mass_coeff * rho * (kPi / 6.0);
+  fluid.displaced_mass_per_d3 = rho * (kPi / 6.0);
+  return fluid;
+}
+
+// m + C_M rho pi d^3 / 6 (mass)
+BEDLOAD_ALWAYS_INLINE double inertial_mass(double mass, double diameter, const FluidInertia &fluid)
+{
+  return mass + fluid.added_mass_per_d3 * (diameter * diameter * diameter);
+}
+
+// (m - rho pi d^3 / 6), the mass that the submerged weight pulls on (mass)
+BEDLOAD_ALWAYS_INLINE double submerged_mass(double mass, double diameter, const FluidInertia &fluid)
+{
+  return mass - fluid.displaced_mass_per_d3 * (diameter * diameter * diameter);
+}
+
+// ---------------------------------------------------------------------
 // Drag law (doc/model.md, Eq. 2): C_D = cd_inf + c_re / Re, Re = d |w| / nu
 // ---------------------------------------------------------------------
 

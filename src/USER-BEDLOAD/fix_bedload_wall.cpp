@@ -67,17 +67,6 @@ bool looks_like_integer(const char *text)
   return true;
 }
 
-// a whole word that is a finite number within range (the test of BEDLOAD::number_arg, for
-// values read on one rank from a file, where the error must be raised on all ranks)
-bool file_number(const std::string &word, const BEDLOAD::Range &range, double &value)
-{
-  char *end = nullptr;
-  errno = 0;
-  value = std::strtod(word.c_str(), &end);
-  return end != word.c_str() && *end == '\0' && errno != ERANGE && std::isfinite(value) &&
-      range.holds(value);
-}
-
 // runs `allocate` (which may throw std::bad_alloc) on every rank; whether it worked on all
 template <class Allocate> bool allocated_everywhere(MPI_Comm world, Allocate allocate)
 {
@@ -395,7 +384,7 @@ std::string FixBedloadWall::find_coeffs(const std::string &file, const std::stri
                             "needs 2 values 'e f', got {}",
                             path, number, name, words.size() - 1);
     for (int k = 0; k < 2 && problem.empty(); k++)
-      if (!file_number(words[k + 1], unit, values[k]))
+      if (!BEDLOAD::parse_number(words[k + 1].c_str(), unit, values[k]))
         problem = fmt::format("fix bedload/wall: coeffs file {} line {}: coefficient set '{}': "
                               "{} must be {}, got '{}'",
                               path, number, name, names[k], unit.text(), words[k + 1]);

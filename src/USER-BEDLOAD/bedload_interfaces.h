@@ -1,0 +1,58 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   BEDLOAD: how the styles work together without knowing each other. A style
+   that offers one of these hands it out through LAMMPS's extract() under the
+   name below; a style that needs it asks every fix for that name. No style
+   includes another's header or looks another up by its style name, so a
+   new bed, a new collision statistic or a new fluid model only has to
+   answer the same extract(). No LAMMPS headers.
+
+     extract name        type                 offered by
+     "bedload/fluid"     const FluidInertia   fix bedload/drag (bedload_kernels.h)
+     "bedload/bed"       BedConstraint        fix bedload/wall
+     "bedload/observer"  CollisionObserver    fix bedload/collisions
+     "bedload/collider"  (the pair itself)    pair bedload/restitution: it reports its
+                                              collisions to a CollisionObserver
+------------------------------------------------------------------------- */
+
+#ifndef BEDLOAD_INTERFACES_H
+#define BEDLOAD_INTERFACES_H
+
+#include "bedload_kernels.h"
+
+namespace BEDLOAD {
+
+constexpr const char *kFluidInterface = "bedload/fluid";
+constexpr const char *kBedInterface = "bedload/bed";
+constexpr const char *kObserverInterface = "bedload/observer";
+constexpr const char *kColliderInterface = "bedload/collider";
+
+// The bed as a constraint on grains another style moves (atom indices i of local grains).
+class BedConstraint {
+ public:
+  virtual ~BedConstraint() = default;
+  // a grain pushed into the bed is put back on its surface, without velocity into it;
+  // true if it was moved or slowed
+  virtual bool keep_off_bed(int i) = 0;
+  // a grain resting on the bed loses its velocity into the bed, without being moved (a
+  // flying grain's is an impact, for the bed's own step); true if it changed
+  virtual bool hold_on_bed(int i) = 0;
+};
+
+// What a collision style reports of the collisions it resolves.
+class CollisionObserver {
+ public:
+  virtual ~CollisionObserver() = default;
+  // a collision of local grain i
+  virtual void count(int i) = 0;
+  // once per binary collision (on the rank of the lower atom ID): grains a and b collide at
+  // fraction tau of the step, unit normal n from b to a, velocity changes dva and dvb
+  virtual void record(int a, int b, double tau, const Vec3 &n, const Vec3 &dva,
+                      const Vec3 &dvb) = 0;
+  // a collision resolved together with others (a cluster of the contact solve): only its
+  // contact point
+  virtual void record_point(const Vec3 &point) = 0;
+};
+
+}    // namespace BEDLOAD
+
+#endif
