@@ -121,6 +121,10 @@ class BedPlane {
     return touch;
   }
 
+  // the bed grains (for fix bedload/wall's bedfile): none
+  long count() const { return 0; }
+  Vec3 centre(long /*k*/) const { return Vec3(0.0, surface_, 0.0); }
+
   static constexpr double kTouchTolerance = 1e-9;    // relative to the contact distance
 
  private:

@@ -279,12 +279,46 @@ inline double swept_plane_contact(double height0, double height1, double surface
 // Returns the change of v1; v2 changes by -(m1/m2) times it.
 // ---------------------------------------------------------------------
 
-inline Vec3 collision_dv1(const Vec3 &w, const Vec3 &n, double m1, double m2, double e_p,
-                          double f_p)
+// The change of the relative velocity w in a collision: -((1 + f_p) w_n n + (1 - e_p) w_t).
+BEDLOAD_ALWAYS_INLINE Vec3 collision_dw(const Vec3 &w, const Vec3 &n, double e_p, double f_p)
 {
   const double wn = w.dot(n);
   const Vec3 wt = w - wn * n;
-  return -(m2 / (m1 + m2)) * ((1.0 + f_p) * wn * n + (1.0 - e_p) * wt);
+  return -((1.0 + f_p) * wn * n + (1.0 - e_p) * wt);
+}
+
+// Grain 1's share of the change of w, m2 / (m1 + m2); a frozen grain (infinite mass, never
+// moved: pair bedload/restitution's keyword frozen) takes none, its partner all of it.
+BEDLOAD_ALWAYS_INLINE double collision_share(double m1, double m2, bool frozen1, bool frozen2)
+{
+  if (frozen2) return 1.0;
+  if (frozen1) return 0.0;
+  return m2 / (m1 + m2);
+}
+
+// The collision of two grains with velocities v1, v2, inertial masses m1, m2 (either
+// possibly frozen): the velocity changes dv1, dv2. Momentum m1 dv1 + m2 dv2 = 0 when both
+// move. (A pair of frozen grains does not collide: both changes are zero then.)
+BEDLOAD_ALWAYS_INLINE void collide(const Vec3 &v1, const Vec3 &v2, const Vec3 &n, double m1,
+                                   double m2, bool frozen1, bool frozen2, double e_p, double f_p,
+                                   Vec3 &dv1, Vec3 &dv2)
+{
+  if (frozen1 && frozen2) {
+    dv1.setZero();
+    dv2.setZero();
+    return;
+  }
+  const Vec3 dw = collision_dw(v1 - v2, n, e_p, f_p);
+  const double share1 = collision_share(m1, m2, frozen1, frozen2);
+  dv1 = share1 * dw;
+  dv2 = -(1.0 - share1) * dw;
+}
+
+// The change of v1 alone, from w = v1 - v2 (both grains free); v2 changes by -(m1/m2) times it.
+inline Vec3 collision_dv1(const Vec3 &w, const Vec3 &n, double m1, double m2, double e_p,
+                          double f_p)
+{
+  return collision_share(m1, m2, false, false) * collision_dw(w, n, e_p, f_p);
 }
 
 // The paper's 4x4 matrix for equal grains (Eq. 4), phi the inclination of the contact

@@ -31,22 +31,39 @@ namespace BEDLOAD {
 
 constexpr int kMaxCoeffs = 8;    // coefficients of one sub-model at most
 
-// One coefficient: its name in messages ("roughness ks") and its valid numbers; or, with
-// `variable`, a reference to a LAMMPS variable (v_NAME) or NULL instead of a number.
+// One coefficient: its name in messages ("roughness ks") and its valid numbers; with
+// `integer`, whole numbers written as such (digits, an optional sign); with `variable`, a
+// reference to a LAMMPS variable (v_NAME) or NULL instead of a number.
 struct Coeff {
   const char *name;
   Range range;
   bool variable;
+  bool integer;
 };
 
 inline Coeff number_coeff(const char *name, const Range &range)
 {
-  return {name, range, false};
+  return {name, range, false, false};
+}
+
+inline Coeff integer_coeff(const char *name, double lo, double hi)
+{
+  return {name, between(lo, hi), false, true};
 }
 
 inline Coeff variable_coeff(const char *name)
 {
-  return {name, any_finite(), true};
+  return {name, any_finite(), true, false};
+}
+
+// An integer written as one (an optional sign and digits), whatever its size.
+inline bool looks_like_integer(const char *text)
+{
+  if (*text == '+' || *text == '-') text++;
+  if (!*text) return false;
+  for (; *text; text++)
+    if (*text < '0' || *text > '9') return false;
+  return true;
 }
 
 // The coefficients given to a sub-model, in the order of its table.
@@ -87,6 +104,8 @@ inline std::string read_coeffs(const std::string &keyword, const SubModelInfo &m
         values.variable[k] = word + 2;
       else
         return "keyword '" + keyword + "' needs v_name or NULL for each component, got " + word;
+    } else if (coeff.integer && !looks_like_integer(word)) {
+      return "keyword '" + keyword + "' " + coeff.name + " must be an integer, got '" + word + "'";
     } else if (!parse_number(word, coeff.range, values.number[k])) {
       return "keyword '" + keyword + "' " + coeff.name + " must be " + coeff.range.text() +
           ", got '" + word + "'";

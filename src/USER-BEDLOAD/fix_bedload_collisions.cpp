@@ -15,6 +15,7 @@
 #include "force.h"
 #include "memory.h"
 #include "modify.h"
+#include "pair.h"
 #include "update.h"
 #include "utils.h"
 
@@ -98,6 +99,9 @@ FixBedloadCollisions::FixBedloadCollisions(LAMMPS *lmp, int narg, char **arg) :
   extarray = 0;
   nevery = 1;
 
+  bins.low = ylo;
+  bins.high = yhi;
+  bins.nbins = nbins;
   histogram.assign(nbins, 0.0);
   reduced_histogram.assign(nbins, 0.0);
   for (int i = 0; i < atom->nlocal; i++) peratom[i][0] = 0.0;
@@ -154,14 +158,16 @@ int FixBedloadCollisions::setmask()
 
 void FixBedloadCollisions::init()
 {
-  if (!force->pair || !force->pair_match("bedload/restitution", 1, 0))
+  // the collider: a pair style that reports its collisions to an observer
+  int dim = 0;
+  if (!force->pair || !force->pair->extract(BEDLOAD::kColliderInterface, dim))
     error->all(FLERR, "fix bedload/collisions needs pair_style bedload/restitution, not {}",
                force->pair ? force->pair_style : "none");
-  // the pair feeds one fix only: a second one would record nothing
+  // the collider reports to one observer only: a second one would record nothing
   const Fix *first = nullptr;
   for (int f = 0; f < modify->nfix; f++) {
-    const Fix *fix = modify->fix[f];
-    if (strcmp(fix->style, style) != 0) continue;
+    Fix *fix = modify->fix[f];
+    if (!fix->extract(BEDLOAD::kObserverInterface, dim)) continue;
     if (first)
       error->all(FLERR,
                  "{}: fixes '{}' and '{}' are both defined; pair bedload/restitution records "
@@ -194,10 +200,7 @@ void FixBedloadCollisions::count(int i)
 void FixBedloadCollisions::record_point(const Vec3 &point)
 {
   recorded += 1.0;
-  if (point[1] >= ylo && point[1] < yhi) {
-    const int bin = std::min(nbins - 1, static_cast<int>((point[1] - ylo) / (yhi - ylo) * nbins));
-    histogram[bin] += 1.0;
-  }
+  bins.add(histogram.data(), point[1]);
 }
 
 void FixBedloadCollisions::record(int a, int b, double tau, const Vec3 &n, const Vec3 &dva,
@@ -215,10 +218,7 @@ void FixBedloadCollisions::record(int a, int b, double tau, const Vec3 &n, const
     if (domain->periodicity[k])
       point[k] -= std::floor((point[k] - domain->boxlo[k]) / domain->prd[k]) * domain->prd[k];
   recorded += 1.0;
-  if (point[1] >= ylo && point[1] < yhi) {
-    const int bin = std::min(nbins - 1, static_cast<int>((point[1] - ylo) / (yhi - ylo) * nbins));
-    histogram[bin] += 1.0;
-  }
+  bins.add(histogram.data(), point[1]);
   if (events_path.empty()) return;
   const double time =
       time_offset + update->atime + (update->ntimestep - 1 - update->atimestep + tau) * update->dt;
@@ -303,11 +303,8 @@ double FixBedloadCollisions::compute_scalar()
 double FixBedloadCollisions::compute_array(int row, int column)
 {
   reduce();
-  const double width = (yhi - ylo) / nbins;
-  if (column == 0) return ylo + (row + 0.5) * width;
-  double total = 0.0;
-  for (double c : reduced_histogram) total += c;
-  return total > 0.0 ? reduced_histogram[row] / (total * width) : 0.0;
+  if (column == 0) return bins.centre(row);
+  return bins.density(reduced_histogram.data(), row);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -361,4 +358,16 @@ void FixBedloadCollisions::set_arrays(int i)
 double FixBedloadCollisions::memory_usage()
 {
   return peratom_memory() + static_cast<double>(event_buffer.capacity()) * sizeof(double);
+}
+
+/* ----------------------------------------------------------------------
+   the observer of the collider's collisions (bedload_interfaces.h)
+------------------------------------------------------------------------- */
+
+void *FixBedloadCollisions::extract(const char *name, int &dim)
+{
+  dim = 0;
+  if (strcmp(name, BEDLOAD::kObserverInterface) == 0)
+    return static_cast<BEDLOAD::CollisionObserver *>(this);
+  return nullptr;
 }

@@ -16,7 +16,8 @@ FixStyle(bedload/collisions,FixBedloadCollisions);
 
 #include "fix_bedload_peratom.h"
 
-#include "bedload_kernels.h"
+#include "bedload_histogram.h"
+#include "bedload_interfaces.h"
 
 #include <cstdio>
 #include <string>
@@ -24,7 +25,7 @@ FixStyle(bedload/collisions,FixBedloadCollisions);
 
 namespace LAMMPS_NS {
 
-class FixBedloadCollisions : public FixBedloadPerAtom {
+class FixBedloadCollisions : public FixBedloadPerAtom, public BEDLOAD::CollisionObserver {
  public:
   FixBedloadCollisions(class LAMMPS *, int, char **);
   ~FixBedloadCollisions() override;
@@ -38,22 +39,22 @@ class FixBedloadCollisions : public FixBedloadPerAtom {
   void restart(char *) override;
   void set_arrays(int) override;
   double memory_usage() override;
+  void *extract(const char *, int &) override;
 
-  // called by pair bedload/restitution: count a collision of local grain i
-  void count(int i);
-  // called once per collision (by the rank of the lower atom ID): grains a and b collide at
-  // fraction tau of the step, normal n from b to a, velocity changes dva and dvb
+  // BEDLOAD::CollisionObserver, for the collider (pair bedload/restitution): a collision of
+  // local grain i; one binary collision (per-atom count, height PDF, event row); a
+  // collision of the contact solve, where a cluster's impulses act together: only its
+  // contact point enters the height PDF (no velocity change belongs to it alone)
+  void count(int i) override;
   void record(int a, int b, double tau, const BEDLOAD::Vec3 &n, const BEDLOAD::Vec3 &dva,
-              const BEDLOAD::Vec3 &dvb);
-  // a collision resolved in pair bedload/restitution's contact solve, where a cluster's
-  // impulses act together: only its contact point enters the height PDF (no event row,
-  // since no velocity change belongs to it alone)
-  void record_point(const BEDLOAD::Vec3 &point);
+              const BEDLOAD::Vec3 &dvb) override;
+  void record_point(const BEDLOAD::Vec3 &point) override;
 
  private:
   int nbins;
   double ylo, yhi;
   bool range_set;
+  BEDLOAD::UniformBins bins;    // [ylo, yhi) in nbins
   std::vector<double> histogram, reduced_histogram;
   double recorded, reduced_recorded;
   bigint reduced_at;

@@ -9,6 +9,7 @@
 #include "atom.h"
 #include "bedload_args.h"
 #include "bedload_common.h"
+#include "bedload_interfaces.h"
 #include "comm.h"
 #include "domain.h"
 #include "error.h"
@@ -61,6 +62,7 @@ FixBedloadDrag::FixBedloadDrag(LAMMPS *lmp, int narg, char **arg) :
   BEDLOAD::require_sphere_grains(lmp, "fix bedload/drag");
 
   parse_args(narg, arg);
+  fold_constants();    // other styles read the fluid's inertia at their init
 
   time_integrate = 1;
   dynamic_group_allow = 1;
@@ -542,6 +544,7 @@ void FixBedloadDrag::fold_constants()
   displaced_mass_per_d3 = rho_fluid * sixth_pi;
   weight_accel = gravity * weight_dir;
   beta_coeffs = BEDLOAD::drag_beta_coeffs(rho_fluid, nu_fluid, drag_law);
+  fluid = BEDLOAD::fluid_inertia(rho_fluid, added_mass_coeff, weight_on ? gravity : 0.0);
 }
 
 /* ----------------------------------------------------------------------
@@ -762,6 +765,7 @@ double FixBedloadDrag::memory_usage()
 void *FixBedloadDrag::extract(const char *name, int &dim)
 {
   dim = 0;
+  if (strcmp(name, BEDLOAD::kFluidInterface) == 0) return &fluid;
   if (strcmp(name, "added_mass_coeff") == 0) return &added_mass_coeff;
   if (strcmp(name, "rho_fluid") == 0) return &rho_fluid;
   if (strcmp(name, "nu_fluid") == 0) return &nu_fluid;

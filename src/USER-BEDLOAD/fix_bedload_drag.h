@@ -70,6 +70,7 @@ class FixBedloadDrag : public Fix {
   double added_mass_per_d3, displaced_mass_per_d3;
   BEDLOAD::Vec3 weight_accel;
   BEDLOAD::DragBetaCoeffs beta_coeffs;
+  BEDLOAD::FluidInertia fluid;    // for the other styles (extract "bedload/fluid")
 
   // per-atom output: fluid velocity at the grain centre (3) and particle Reynolds number
   double **fluid_state;    // per grain: flow velocity (3) and Re (the per-atom output)

@@ -57,16 +57,6 @@ const char *const kKeywords =
     "plane, diameter, origin, sigma, restitution, coeffs, rest, maxcontacts, histogram, "
     "events, bedfile";
 
-// an integer written as one (optional sign and digits), whatever its size
-bool looks_like_integer(const char *text)
-{
-  if (*text == '+' || *text == '-') text++;
-  if (!*text) return false;
-  for (; *text; text++)
-    if (*text < '0' || *text > '9') return false;
-  return true;
-}
-
 // runs `allocate` (which may throw std::bad_alloc) on every rank; whether it worked on all
 template <class Allocate> bool allocated_everywhere(MPI_Comm world, Allocate allocate)
 {
@@ -85,10 +75,11 @@ template <class Allocate> bool allocated_everywhere(MPI_Comm world, Allocate all
 /* ---------------------------------------------------------------------- */
 
 FixBedloadWall::FixBedloadWall(LAMMPS *lmp, int narg, char **arg) :
-    FixBedloadPerAtom(lmp, narg, arg, NCOL), bed_style(BED_FLAT), plane(0.0), bed_diameter(0.0),
-    origin(0.0), origin_set(false), height_sigma(0.0), sigma_set(false), seed(0), coeff_e(0.0),
-    coeff_f(0.0), coeffs_set(false), rest_speed(0.0), rest_auto(true), max_contacts(10),
-    gravity(0.0), rho_fluid(0.0), added_mass_coeff(0.0), nbins(50), vmax(0.0), lmax(0.0), hmax(0.0),
+    FixBedloadPerAtom(lmp, narg, arg, NCOL), bed_model(BEDLOAD::BED_BedFlat), plane(0.0),
+    bed_diameter(0.0), origin(0.0), origin_set(false), height_sigma(0.0), sigma_set(false),
+    resolve_fn(nullptr), hold_resting_fn(nullptr), keep_off_fn(nullptr), coeff_e(0.0), coeff_f(0.0),
+    coeffs_set(false), rest_speed(0.0), rest_auto(true), max_contacts(10), gravity(0.0),
+    rho_fluid(0.0), added_mass_coeff(0.0), nbins(50), vmax(0.0), lmax(0.0), hmax(0.0),
     vmax_set(false), lmax_set(false), hmax_set(false), sums{}, step_contacts(0), step_projected(0),
     step_max_contacts(0), reduced_sums{}, reduced_step{}, reduced_at(-1), clock(0.0),
     time_offset(0.0), restart_time_pending(false), restart_time(0.0), restart_step(0),
@@ -100,6 +91,10 @@ FixBedloadWall::FixBedloadWall(LAMMPS *lmp, int narg, char **arg) :
 
   parse_args(narg, arg);
   build_bed();
+  bed_rules.e = coeff_e;
+  bed_rules.f = coeff_f;
+  bed_rules.plane = plane;
+  bed_rules.max_contacts = max_contacts;
 
   restart_global = 1;
   create_attribute = 1;
@@ -148,31 +143,51 @@ void FixBedloadWall::stop_on_problem(const std::string &problem_on_root)
 
 /* ---------------------------------------------------------------------- */
 
+/* ----------------------------------------------------------------------
+   the bed style (a sub-model of bedload_bed_models.h) and its coefficients: the words
+   after the style name
+------------------------------------------------------------------------- */
+
+void FixBedloadWall::parse_bed_style(int narg, char **arg, int &iarg)
+{
+  const BEDLOAD::SubModelInfo *models = BEDLOAD::bed_models();
+  const std::string valid = BEDLOAD::model_names(models, BEDLOAD::BED_MODEL_COUNT);
+  if (narg < 4) error->all(FLERR, "fix bedload/wall needs a bed style: {}", valid);
+  const char *style = arg[iarg];
+  bed_model = BEDLOAD::find_model(models, BEDLOAD::BED_MODEL_COUNT, style);
+  if (bed_model < 0)
+    error->all(FLERR, "fix bedload/wall: unknown bed style '{}' (valid: {})", style, valid);
+  const BEDLOAD::SubModelInfo &model = models[bed_model];
+  iarg++;
+  for (int k = 0; k < model.num_coeffs; k++, iarg++) {
+    const BEDLOAD::Coeff &coeff = model.coeffs[k];
+    const char *text = iarg < narg ? arg[iarg] : "";
+    const std::string name = fmt::format("{} {}", model.name, coeff.name);
+    if (coeff.integer) {
+      // a keyword where the value should be says what is missing
+      if (!BEDLOAD::looks_like_integer(text))
+        error->all(FLERR, "fix bedload/wall: bed style {} needs {}, got {}", model.name,
+                   model.usage, *text ? fmt::format("'{}'", text) : std::string("nothing"));
+      bed_coeffs.number[k] = static_cast<double>(
+          BEDLOAD::integer_arg(lmp, kStyle, name, text, static_cast<long long>(coeff.range.lo),
+                               static_cast<long long>(coeff.range.hi)));
+    } else {
+      if (!*text)
+        error->all(FLERR, "fix bedload/wall: bed style {} needs {}, got nothing", model.name,
+                   model.usage);
+      bed_coeffs.number[k] = BEDLOAD::number_arg(lmp, kStyle, name, text, coeff.range);
+    }
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
 void FixBedloadWall::parse_args(int narg, char **arg)
 {
-  if (narg < 4) error->all(FLERR, "fix bedload/wall needs a bed style: flat, regular or random");
   int iarg = 3;
-  const char *style = arg[iarg];
-  if (strcmp(style, "flat") == 0) {
-    bed_style = BED_FLAT;
-    iarg++;
-  } else if (strcmp(style, "regular") == 0) {
-    bed_style = BED_REGULAR;
-    iarg++;
-  } else if (strcmp(style, "random") == 0) {
-    bed_style = BED_RANDOM;
-    const char *text = iarg + 1 < narg ? arg[iarg + 1] : "";
-    if (!looks_like_integer(text))
-      error->all(FLERR,
-                 "fix bedload/wall: bed style random needs a seed first, an integer from 1 to {} "
-                 "('random <seed> diameter <d_b> ...'), got {}",
-                 INT_MAX, *text ? fmt::format("'{}'", text) : std::string("nothing"));
-    seed = static_cast<int>(BEDLOAD::integer_arg(lmp, kStyle, "random seed", text, 1, INT_MAX));
-    iarg += 2;
-  } else {
-    error->all(FLERR, "fix bedload/wall: unknown bed style '{}' (valid: flat, regular, random)",
-               style);
-  }
+  parse_bed_style(narg, arg, iarg);
+  const char *style = BEDLOAD::bed_models()[bed_model].name;
+  const BEDLOAD::BedModelTraits traits = BEDLOAD::bed_model_traits(bed_model);
 
   auto need = [&](const char *keyword, int count, const char *names) {
     if (iarg + count >= narg)
@@ -284,7 +299,7 @@ void FixBedloadWall::parse_args(int narg, char **arg)
                "fix bedload/wall: give the restitution coefficients: keyword "
                "'restitution e f' or 'coeffs file name'");
 
-  if (bed_style != BED_FLAT) {
+  if (traits.has_grains) {
     if (bed_diameter <= 0.0)
       error->all(FLERR, "fix bedload/wall: bed style {} needs keyword 'diameter d_b'", style);
     if (domain->dimension != 2)
@@ -296,14 +311,15 @@ void FixBedloadWall::parse_args(int narg, char **arg)
     for (const char *only : {"origin", "bedfile"})
       if (seen.count(only))
         error->all(FLERR,
-                   "fix bedload/wall: keyword '{}' applies to bed styles regular and random only "
-                   "(the flat bed has no bed grains)",
-                   only);
+                   "fix bedload/wall: keyword '{}' applies to bed styles {} only (the {} bed has "
+                   "no bed grains)",
+                   only, BEDLOAD::bed_model_names(&BEDLOAD::BedModelTraits::has_grains), style);
   }
-  if (sigma_set && bed_style != BED_RANDOM)
-    error->all(FLERR, "fix bedload/wall: keyword 'sigma' applies to bed style random only");
-  if (bed_style == BED_RANDOM && !sigma_set) height_sigma = bed_diameter / 3.0;
-  if (bed_style == BED_RANDOM && height_sigma > bed_diameter)
+  if (sigma_set && !traits.random_heights)
+    error->all(FLERR, "fix bedload/wall: keyword 'sigma' applies to bed style {} only",
+               BEDLOAD::bed_model_names(&BEDLOAD::BedModelTraits::random_heights));
+  if (traits.random_heights && !sigma_set) height_sigma = bed_diameter / 3.0;
+  if (traits.random_heights && height_sigma > bed_diameter)
     error->all(FLERR,
                "fix bedload/wall: sigma must be at most the bed grain diameter d_b = {} (bed "
                "grains whose heights differ by several diameters do not make a bed), got {}",
@@ -453,12 +469,40 @@ void FixBedloadWall::open_events()
 
 void FixBedloadWall::build_bed()
 {
-  if (bed_style == BED_FLAT) {
-    bed_plane = BEDLOAD::BedPlane(plane);
+  switch (bed_model) {
+#define BEDLOAD_BED_GEOMETRY(Model) \
+  case BEDLOAD::BED_##Model:        \
+    build_bed_as<BEDLOAD::Model>(); \
+    select_loops<BEDLOAD::Model>(); \
+    break;
+#include "bedload_submodel_list.h"
+#undef BEDLOAD_BED_GEOMETRY
+  }
+}
+
+// the loops compiled for the geometry of bed style Model
+template <class Model> void FixBedloadWall::select_loops()
+{
+  resolve_fn = &FixBedloadWall::resolve_contacts<Model>;
+  hold_resting_fn = &FixBedloadWall::hold_resting<Model>;
+  keep_off_fn = &FixBedloadWall::keep_off<Model>;
+}
+
+template <class Model> void FixBedloadWall::build_bed_as()
+{
+  BEDLOAD::BedSpec spec;
+  spec.plane = plane;
+  spec.diameter = bed_diameter;
+  spec.sigma = height_sigma;
+  spec.coeffs = bed_coeffs;
+  typename Model::Geometry &geometry = geometries.of(static_cast<const Model *>(nullptr));
+  if (!Model::has_grains()) {
+    geometry = Model::make(spec, std::vector<double>());
     return;
   }
   if (!domain->xperiodic)
-    error->all(FLERR, "fix bedload/wall: bed style regular/random needs a periodic x boundary");
+    error->all(FLERR, "fix bedload/wall: bed style {} needs a periodic x boundary",
+               BEDLOAD::bed_model_names(&BEDLOAD::BedModelTraits::has_grains, "/", "/"));
   const double length = domain->xprd;
   const double count = length / bed_diameter;
   if (!(count <= static_cast<double>(kMaxBedGrains)))
@@ -473,18 +517,18 @@ void FixBedloadWall::build_bed()
                "grain diameters d_b ({}): L/d_b = {}",
                length, bed_diameter, count);
   if (!origin_set) origin = domain->boxlo[0] + 0.5 * bed_diameter;
+  spec.origin = origin;
+  spec.length = length;
+  spec.count = n;
   std::vector<double> heights;
   if (!allocated_everywhere(world, [&] {
-        heights.assign(n, 0.0);
-        if (bed_style == BED_RANDOM)
-          heights = BEDLOAD::random_bed_heights(n, height_sigma, static_cast<std::uint64_t>(seed));
+        heights = Model::heights(spec);
+        geometry = Model::make(spec, heights);
       }))
     error->all(FLERR,
                "fix bedload/wall: out of memory for the {} bed grains (L/d_b); give a "
                "larger diameter d_b",
                n);
-  // the bed spacing is length / n, equal to d_b to within the check above
-  bed_row = BEDLOAD::BedRow(origin, length / n, plane, 0.5 * bed_diameter, heights);
 
   // every rank must hold the same bed: compare the heights' sum and sum of squares
   double local[2] = {0.0, 0.0};
@@ -507,12 +551,13 @@ void FixBedloadWall::build_bed()
                "{} above it, radius {}) is not below the top of the box ({})",
                top, plane, highest, 0.5 * bed_diameter, domain->boxhi[1]);
 
-  if (!bed_path.empty()) write_bedfile(n);
+  if (!bed_path.empty()) write_bedfile(geometry);
 }
 
 // the bed grain centres, written on rank 0 in blocks, every write checked
-void FixBedloadWall::write_bedfile(long n)
+template <class Geometry> void FixBedloadWall::write_bedfile(const Geometry &bed)
 {
+  const long n = bed.count();
   std::string problem;
   if (comm->me == 0) {
     FILE *fp = fopen(bed_path.c_str(), "w");
@@ -524,7 +569,7 @@ void FixBedloadWall::write_bedfile(long n)
           "# fix bedload/wall bed grains: index x y (centre), diameter {:.17g}\n", bed_diameter);
       bool written = true;
       for (long k = 0; k < n && written; k++) {
-        const Vec3 c = bed_row.centre(k);
+        const Vec3 c = bed.centre(k);
         text += fmt::format("{} {:.17g} {:.17g}\n", k, c[0], c[1]);
         if (text.size() >= 65536 || k == n - 1) {
           written = fwrite(text.data(), 1, text.size(), fp) == text.size();
@@ -560,17 +605,17 @@ int FixBedloadWall::setmask()
 
 void FixBedloadWall::init()
 {
+  // the fluid's inertia (bedload_interfaces.h): the first fix that offers one with the
+  // submerged weight on
   gravity = rho_fluid = added_mass_coeff = 0.0;
   for (int i = 0; i < modify->nfix; i++) {
-    if (strcmp(modify->fix[i]->style, "bedload/drag") != 0) continue;
     int dim = 0;
-    auto *g = static_cast<double *>(modify->fix[i]->extract("gravity", dim));
-    auto *rho = static_cast<double *>(modify->fix[i]->extract("rho_fluid", dim));
-    auto *cm = static_cast<double *>(modify->fix[i]->extract("added_mass_coeff", dim));
-    if (g && rho && cm) {
-      gravity = *g;
-      rho_fluid = *rho;
-      added_mass_coeff = *cm;
+    const auto *fluid = static_cast<const BEDLOAD::FluidInertia *>(
+        modify->fix[i]->extract(BEDLOAD::kFluidInterface, dim));
+    if (fluid && fluid->gravity > 0.0) {
+      gravity = fluid->gravity;
+      rho_fluid = fluid->rho;
+      added_mass_coeff = fluid->added_mass_coeff;
       break;
     }
   }
@@ -623,22 +668,32 @@ void FixBedloadWall::save_start_of_step()
 void FixBedloadWall::post_integrate()
 {
   step_contacts = step_projected = step_max_contacts = 0;
-  if (bed_style == BED_FLAT)
-    resolve_contacts(bed_plane);
-  else
-    resolve_contacts(bed_row);
+  (this->*resolve_fn)();
 }
 
 /* ----------------------------------------------------------------------
-   The drag fix has moved each grain from x0 (start of step) to x1, with the
-   half-step velocity vh. Contacts are found along the chord x0 -> x1; the velocity
-   along it changes linearly by delta = 2 (vh - v0) over the step (the smooth forces).
-   At a contact (fraction s of the step) the grain rebounds by Eq. 3 and moves on from
-   the contact point for the rest of the step, where a second contact is searched.
+   the step at the bed of every grain of the group (bedload_wall_step.h), with the
+   kernel's calls out going to this fix's statistics and events
 ------------------------------------------------------------------------- */
 
-template <class BED> void FixBedloadWall::resolve_contacts(const BED &bed)
+struct FixBedloadWall::GrainEvents {
+  FixBedloadWall *wall;
+  int i;
+  double rest_speed() const { return wall->rest_threshold(i); }
+  double unwrapped(double x) const { return wall->unwrapped_x(i, x); }
+  void contact(double time, const Vec3 &at, const Vec3 &normal, const Vec3 &v_in, const Vec3 &v_out)
+  {
+    wall->record_contact(i, time, at, normal, v_in, v_out);
+  }
+  void hop(double time, double x_start, double length, double height, double duration)
+  {
+    wall->record_hop(i, time, x_start, length, height, duration);
+  }
+};
+
+template <class Model> void FixBedloadWall::resolve_contacts()
 {
+  const typename Model::Geometry &bed = geometries.of(static_cast<const Model *>(nullptr));
   double **x = atom->x;
   double **v = atom->v;
   const double *radius = atom->radius;
@@ -646,114 +701,33 @@ template <class BED> void FixBedloadWall::resolve_contacts(const BED &bed)
   const double dt = update->dt;
   const double t_start = clock;    // time since the fix was defined, at the start of the step
 
+  BEDLOAD::BedGrain grain;
   for (int i = 0; i < atom->nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
     double *s_i = peratom[i];
-    const double r = radius[i];
-    if (s_i[COL_STATE] != STATE_RESTING) {
-      // clear of the bed over the whole chord (most flying grains): no contact, no
-      // placement, position and velocity as the drag fix left them; only the hop height
-      const double clear = bed.clear_height(r);
-      if (s_i[COL_X0 + 1] > clear && x[i][1] > clear) {
-        if (s_i[COL_STATE] == STATE_HOPPING)
-          s_i[COL_HOP_MAX] = std::max(s_i[COL_HOP_MAX], x[i][1] - plane);
-        continue;
-      }
-    }
-    const Vec3 x0(s_i[COL_X0], s_i[COL_X0 + 1], s_i[COL_X0 + 2]);
-    const Vec3 v0(s_i[COL_V0], s_i[COL_V0 + 1], s_i[COL_V0 + 2]);
-    Vec3 x1(x[i][0], x[i][1], x[i][2]);
-    Vec3 vh(v[i][0], v[i][1], v[i][2]);
-    const Vec3 delta = 2.0 * (vh - v0);
-    int contacts = 0;
-
-    if (s_i[COL_STATE] == STATE_RESTING) {
-      // carried along the bed surface; lifts off when its free motion leaves it
-      const BEDLOAD::BedTouch touch = bed.settle(x1, r);
-      if (touch.count == 0) {
-        start_hop(i, x0[0], t_start, x1[1]);
-      } else {
-        x1 = touch.position;
-        int hit = 0;    // the bed grain it runs into fastest
-        for (int k = 1; k < touch.count; k++)
-          if (vh.dot(touch.normals[k]) < vh.dot(touch.normals[hit])) hit = k;
-        const Vec3 &n = touch.normals[hit];
-        const double vn = vh.dot(n);
-        if (vn < 0.0 && coeff_f * -vn >= rest_threshold(i)) {
-          // runs into a bed grain fast enough to bounce off it
-          const Vec3 v_out = BEDLOAD::rebound(vh, n, coeff_e, coeff_f);
-          const double time = t_start + dt;
-          record_contact(i, time, x1, n, vh, v_out);
-          start_hop(i, x1[0], time, x1[1]);
-          vh = v_out;
-          contacts = 1;
-        } else {
-          vh = BEDLOAD::without_inward_velocity(vh, touch);
-        }
-      }
-    } else {
-      double s_a = 0.0;    // fraction of the step at the start of the current chord
-      Vec3 xa = x0, wa = v0, xb = x1;
-      bool touched = false;
-      while (contacts < max_contacts) {
-        const BEDLOAD::BedContact contact = bed.first_contact(xa, xb, r);
-        if (!contact.found()) break;
-        const double s = s_a + (1.0 - s_a) * contact.tau;
-        const Vec3 xc = bed.touching_position(contact, xa + contact.tau * (xb - xa), r);
-        const Vec3 w = wa + (s - s_a) * delta;
-        const Vec3 &n = contact.normal;
-        const double vn = w.dot(n);
-        const double time = t_start + s * dt;
-        contacts++;
-        touched = true;
-        Vec3 w_out = BEDLOAD::rebound(w, n, coeff_e, coeff_f);
-        if (vn < 0.0) {
-          // a grain striking two bed grains at once (a pocket) makes no hop between them
-          if (s_i[COL_STATE] == STATE_HOPPING && time > s_i[COL_HOP_TIME])
-            record_hop(i, time, unwrapped_x(i, xc[0]));
-          record_contact(i, time, xc, n, w, w_out);
-        } else {
-          w_out = w;    // held against the bed by the smooth forces within the step
-        }
-        xa = xc;
-        s_a = s;
-        if (vn >= 0.0 || coeff_f * -vn < rest_threshold(i)) {
-          // too slow to leave the bed: from now on carried along its surface
-          s_i[COL_STATE] = STATE_RESTING;
-          wa = w_out - w_out.dot(n) * n;
-          xb = xa + dt * (1.0 - s_a) * wa;
-          break;
-        }
-        start_hop(i, xc[0], time, xc[1]);
-        wa = w_out;
-        xb = xa + dt * (1.0 - s_a) * (wa + 0.5 * (1.0 - s_a) * delta);
-      }
-      if (touched) {
-        x1 = xb;
-        vh = wa + (0.5 - s_a) * delta;
-      }
-    }
-
-    // never end a step inside or below the bed: place the grain on its surface
-    const BEDLOAD::BedTouch touch = x1[1] > bed.clear_height(r) ? BEDLOAD::BedTouch()
-                                                                : bed.settle(x1, r);
-    if (touch.count > 0 && touch.position != x1) {
-      if (s_i[COL_STATE] != STATE_RESTING) {
-        step_projected++;
-        s_i[COL_STATE] = STATE_RESTING;
-      }
-      x1 = touch.position;
-      vh = BEDLOAD::without_inward_velocity(vh, touch);
-    }
-    if (s_i[COL_STATE] == STATE_HOPPING)
-      s_i[COL_HOP_MAX] = std::max(s_i[COL_HOP_MAX], x1[1] - plane);
-
+    grain.radius = radius[i];
+    grain.x0 = Vec3(s_i[COL_X0], s_i[COL_X0 + 1], s_i[COL_X0 + 2]);
+    grain.v0 = Vec3(s_i[COL_V0], s_i[COL_V0 + 1], s_i[COL_V0 + 2]);
+    grain.x1 = Vec3(x[i][0], x[i][1], x[i][2]);
+    grain.vh = Vec3(v[i][0], v[i][1], v[i][2]);
+    grain.state = static_cast<int>(s_i[COL_STATE]);
+    grain.hop_x = s_i[COL_HOP_X];
+    grain.hop_time = s_i[COL_HOP_TIME];
+    grain.hop_max = s_i[COL_HOP_MAX];
+    GrainEvents events = {this, i};
+    BEDLOAD::bed_step(bed, bed_rules, t_start, dt, grain, events);
+    s_i[COL_STATE] = grain.state;
+    s_i[COL_HOP_X] = grain.hop_x;
+    s_i[COL_HOP_TIME] = grain.hop_time;
+    s_i[COL_HOP_MAX] = grain.hop_max;
+    if (!grain.moved) continue;
     for (int k = 0; k < 3; k++) {
-      x[i][k] = x1[k];
-      v[i][k] = vh[k];
+      x[i][k] = grain.x1[k];
+      v[i][k] = grain.vh[k];
     }
-    step_contacts += contacts;
-    step_max_contacts = std::max(step_max_contacts, contacts);
+    if (grain.projected) step_projected++;
+    step_contacts += grain.contacts;
+    step_max_contacts = std::max(step_max_contacts, grain.contacts);
   }
 }
 
@@ -790,13 +764,13 @@ void FixBedloadWall::record_contact(int i, double time, const Vec3 &at, const Ve
   sums[S_ANGLE_IN] += angle_in;
   sums[S_ANGLE_OUT] += angle_out;
   if (vmax > 0.0) {
-    add_sample(Q_UIN, v_in[0], -vmax, vmax);
-    add_sample(Q_VIN, v_in[1], -vmax, vmax);
-    add_sample(Q_UOUT, v_out[0], -vmax, vmax);
-    add_sample(Q_VOUT, v_out[1], -vmax, vmax);
+    add_sample(Q_UIN, v_in[0]);
+    add_sample(Q_VIN, v_in[1]);
+    add_sample(Q_UOUT, v_out[0]);
+    add_sample(Q_VOUT, v_out[1]);
   }
-  add_sample(Q_ANGLE_IN, angle_in, -180.0, 180.0);
-  add_sample(Q_ANGLE_OUT, angle_out, -180.0, 180.0);
+  add_sample(Q_ANGLE_IN, angle_in);
+  add_sample(Q_ANGLE_OUT, angle_out);
 
   if (events_path.empty()) return;
   const double row[kEventFields] = {0.0,
@@ -815,33 +789,23 @@ void FixBedloadWall::record_contact(int i, double time, const Vec3 &at, const Ve
   buffer_event(row);
 }
 
-// grain i leaves the bed at x (wrapped), time on the fix's clock, centre height y
-void FixBedloadWall::start_hop(int i, double x, double time, double y)
+// a hop of grain i ended by a bed contact at time (on the fix's clock)
+void FixBedloadWall::record_hop(int i, double time, double x_start, double length, double height,
+                                double duration)
 {
-  peratom[i][COL_STATE] = STATE_HOPPING;
-  peratom[i][COL_HOP_X] = unwrapped_x(i, x);
-  peratom[i][COL_HOP_TIME] = time;
-  peratom[i][COL_HOP_MAX] = y - plane;
-}
-
-void FixBedloadWall::record_hop(int i, double time, double x_end)
-{
-  const double length = x_end - peratom[i][COL_HOP_X];
-  const double height = peratom[i][COL_HOP_MAX];
-  const double duration = time - peratom[i][COL_HOP_TIME];
   sums[S_HOPS] += 1.0;
   sums[S_LENGTH] += length;
   sums[S_HEIGHT] += height;
   sums[S_DURATION] += duration;
-  add_sample(Q_HOP_LENGTH, length, 0.0, lmax);
-  add_sample(Q_HOP_HEIGHT, height, 0.0, hmax);
+  add_sample(Q_HOP_LENGTH, length);
+  add_sample(Q_HOP_HEIGHT, height);
 
   if (events_path.empty()) return;
   const double row[kEventFields] = {1.0,
                                     static_cast<double>(update->ntimestep),
                                     lammps_time(time),
                                     static_cast<double>(atom->tag[i]),
-                                    peratom[i][COL_HOP_X],
+                                    x_start,
                                     length,
                                     height,
                                     duration,
@@ -866,14 +830,10 @@ void FixBedloadWall::buffer_event(const double *row)
   }
 }
 
-void FixBedloadWall::add_sample(int quantity, double value, double low, double high)
+void FixBedloadWall::add_sample(int quantity, double value)
 {
-  if (!(value >= low && value < high)) {
-    sums[S_OUTSIDE] += 1.0;
-    return;
-  }
-  const int bin = std::min(nbins - 1, static_cast<int>((value - low) / (high - low) * nbins));
-  histogram[static_cast<size_t>(quantity) * nbins + bin] += 1.0;
+  const BEDLOAD::UniformBins bins = quantity_bins(quantity);
+  if (!bins.add(&histogram[static_cast<size_t>(quantity) * nbins], value)) sums[S_OUTSIDE] += 1.0;
 }
 
 // LAMMPS's simulation time of a moment given on the fix's clock within the current step
@@ -904,22 +864,20 @@ double FixBedloadWall::unwrapped_x(int i, double x) const
 
 void FixBedloadWall::end_of_step()
 {
-  if (bed_style == BED_FLAT)
-    hold_resting(bed_plane);
-  else
-    hold_resting(bed_row);
+  (this->*hold_resting_fn)();
   save_start_of_step();
   clock += update->dt;
   if (!events_path.empty() && update->ntimestep % events_every == 0) flush_events();
 }
 
-template <class BED> void FixBedloadWall::hold_resting(const BED &bed)
+template <class Model> void FixBedloadWall::hold_resting()
 {
+  const typename Model::Geometry &bed = geometries.of(static_cast<const Model *>(nullptr));
   double **x = atom->x;
   double **v = atom->v;
   const int *mask = atom->mask;
   for (int i = 0; i < atom->nlocal; i++) {
-    if (!(mask[i] & groupbit) || peratom[i][COL_STATE] != STATE_RESTING) continue;
+    if (!(mask[i] & groupbit) || peratom[i][COL_STATE] != BEDLOAD::GRAIN_RESTING) continue;
     const BEDLOAD::BedTouch touch = bed.settle(Vec3(x[i][0], x[i][1], x[i][2]), atom->radius[i]);
     const Vec3 held = BEDLOAD::without_inward_velocity(Vec3(v[i][0], v[i][1], v[i][2]), touch);
     for (int k = 0; k < 3; k++) v[i][k] = held[k];
@@ -929,19 +887,20 @@ template <class BED> void FixBedloadWall::hold_resting(const BED &bed)
 bool FixBedloadWall::keep_off_bed(int i)
 {
   if (!(atom->mask[i] & groupbit)) return false;
-  return bed_style == BED_FLAT ? keep_off(bed_plane, i, true) : keep_off(bed_row, i, true);
+  return (this->*keep_off_fn)(i, true);
 }
 
 bool FixBedloadWall::hold_on_bed(int i)
 {
   // only a resting grain: the others' velocity into the bed is an impact, for the next step
-  if (!(atom->mask[i] & groupbit) || peratom[i][COL_STATE] != STATE_RESTING) return false;
-  return bed_style == BED_FLAT ? keep_off(bed_plane, i, false) : keep_off(bed_row, i, false);
+  if (!(atom->mask[i] & groupbit) || peratom[i][COL_STATE] != BEDLOAD::GRAIN_RESTING) return false;
+  return (this->*keep_off_fn)(i, false);
 }
 
 // a grain touching the bed keeps no velocity into it and, with move, is put on its surface
-template <class BED> bool FixBedloadWall::keep_off(const BED &bed, int i, bool move)
+template <class Model> bool FixBedloadWall::keep_off(int i, bool move)
 {
+  const typename Model::Geometry &bed = geometries.of(static_cast<const Model *>(nullptr));
   double **x = atom->x;
   double **v = atom->v;
   if (x[i][1] > bed.clear_height(atom->radius[i])) return false;    // touches no bed grain
@@ -1022,7 +981,8 @@ void FixBedloadWall::reduce()
                 MPI_DOUBLE, MPI_SUM, world);
   double resting = 0.0;
   for (int i = 0; i < atom->nlocal; i++)
-    if ((atom->mask[i] & groupbit) && peratom[i][COL_STATE] == STATE_RESTING) resting += 1.0;
+    if ((atom->mask[i] & groupbit) && peratom[i][COL_STATE] == BEDLOAD::GRAIN_RESTING)
+      resting += 1.0;
   const double local_step[3] = {resting, static_cast<double>(step_contacts),
                                 static_cast<double>(step_projected)};
   MPI_Allreduce(local_step, reduced_step, 3, MPI_DOUBLE, MPI_SUM, world);
@@ -1082,26 +1042,32 @@ double FixBedloadWall::compute_array(int row, int column)
 {
   reduce();
   const int q = column / 2;
-  double low = 0.0, high = 0.0;
+  if (q <= Q_VOUT && vmax <= 0.0)
+    error->all(FLERR,
+               "fix bedload/wall: velocity histograms need a range: keyword "
+               "'histogram' (no fix bedload/drag weight to scale them from)");
+  const BEDLOAD::UniformBins bins = quantity_bins(q);
+  if (column % 2 == 0) return bins.centre(row);
+  return bins.density(&reduced_histogram[static_cast<size_t>(q) * nbins], row);
+}
+
+// the bins of quantity q: velocities [-vmax, vmax), angles [-180, 180) deg, hop lengths
+// [0, lmax) and heights [0, hmax)
+BEDLOAD::UniformBins FixBedloadWall::quantity_bins(int q) const
+{
+  BEDLOAD::UniformBins bins;
+  bins.nbins = nbins;
   if (q <= Q_VOUT) {
-    if (vmax <= 0.0)
-      error->all(FLERR,
-                 "fix bedload/wall: velocity histograms need a range: keyword "
-                 "'histogram' (no fix bedload/drag weight to scale them from)");
-    low = -vmax;
-    high = vmax;
+    bins.low = -vmax;
+    bins.high = vmax;
   } else if (q <= Q_ANGLE_OUT) {
-    low = -180.0;
-    high = 180.0;
+    bins.low = -180.0;
+    bins.high = 180.0;
   } else {
-    high = (q == Q_HOP_LENGTH) ? lmax : hmax;
+    bins.low = 0.0;
+    bins.high = (q == Q_HOP_LENGTH) ? lmax : hmax;
   }
-  const double width = (high - low) / nbins;
-  if (column % 2 == 0) return low + (row + 0.5) * width;
-  const double *counts = &reduced_histogram[static_cast<size_t>(q) * nbins];
-  double total = 0.0;
-  for (int b = 0; b < nbins; b++) total += counts[b];
-  return total > 0.0 ? counts[row] / (total * width) : 0.0;
+  return bins;
 }
 
 /* ----------------------------------------------------------------------
@@ -1181,7 +1147,7 @@ void FixBedloadWall::restart(char *buf)
 void FixBedloadWall::set_arrays(int i)
 {
   for (int k = 0; k < NCOL; k++) peratom[i][k] = 0.0;
-  peratom[i][COL_STATE] = STATE_AIRBORNE;
+  peratom[i][COL_STATE] = BEDLOAD::GRAIN_AIRBORNE;
   for (int k = 0; k < 3; k++) {
     peratom[i][COL_X0 + k] = atom->x[i][k];
     peratom[i][COL_V0 + k] = atom->v[i][k];
@@ -1192,4 +1158,15 @@ double FixBedloadWall::memory_usage()
 {
   return peratom_memory() + static_cast<double>(histogram.size()) * 2 * sizeof(double) +
       static_cast<double>(event_buffer.capacity()) * sizeof(double);
+}
+
+/* ----------------------------------------------------------------------
+   the bed as a constraint for other styles (bedload_interfaces.h)
+------------------------------------------------------------------------- */
+
+void *FixBedloadWall::extract(const char *name, int &dim)
+{
+  dim = 0;
+  if (strcmp(name, BEDLOAD::kBedInterface) == 0) return static_cast<BEDLOAD::BedConstraint *>(this);
+  return nullptr;
 }

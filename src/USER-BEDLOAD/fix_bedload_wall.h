@@ -16,7 +16,10 @@ FixStyle(bedload/wall,FixBedloadWall);
 
 #include "fix_bedload_peratom.h"
 
-#include "bedload_bed.h"
+#include "bedload_bed_models.h"
+#include "bedload_histogram.h"
+#include "bedload_interfaces.h"
+#include "bedload_wall_step.h"
 
 #include <cstdio>
 #include <string>
@@ -24,10 +27,8 @@ FixStyle(bedload/wall,FixBedloadWall);
 
 namespace LAMMPS_NS {
 
-class FixBedloadWall : public FixBedloadPerAtom {
+class FixBedloadWall : public FixBedloadPerAtom, public BEDLOAD::BedConstraint {
  public:
-  enum BedStyle { BED_FLAT, BED_REGULAR, BED_RANDOM };
-  enum GrainState { STATE_AIRBORNE = 0, STATE_HOPPING = 1, STATE_RESTING = 2 };
   // columns of the per-atom state (also the per-atom output array)
   enum Column {
     COL_STATE,
@@ -67,27 +68,32 @@ class FixBedloadWall : public FixBedloadPerAtom {
   void restart(char *) override;
   void set_arrays(int) override;
   double memory_usage() override;
+  void *extract(const char *, int &) override;
 
-  // for pair bedload/restitution: a grain of the group pushed into the bed by a collision
-  // is put back on its surface without velocity into it; true if it was moved or slowed
-  bool keep_off_bed(int i);
-  // for the pair's contact solve: removes the velocity of grain i into the bed where it
-  // touches it, without moving it, if the grain rests on the bed (a flying grain's velocity
-  // into the bed is an impact, resolved by this fix in the next step); true if it changed
-  bool hold_on_bed(int i);
+  // BEDLOAD::BedConstraint, for other styles (pair bedload/restitution) that move grains of
+  // the group: a grain pushed into the bed is put back on its surface without velocity into
+  // it; a grain resting on the bed loses its velocity into the bed where it touches it,
+  // without being moved (a flying grain's velocity into the bed is an impact, resolved by
+  // this fix in the next step). True if the grain changed.
+  bool keep_off_bed(int i) override;
+  bool hold_on_bed(int i) override;
 
  private:
-  // bed
-  int bed_style;
-  double plane;           // mean bed plane (regular/random) or bed surface (flat), along y
+  // bed: the bed style (a sub-model of bedload_bed_models.h) and its geometry
+  int bed_model;                      // BEDLOAD::BED_<Model>
+  BEDLOAD::CoeffValues bed_coeffs;    // the bed style's coefficients (random: the seed)
+  BEDLOAD::BedGeometries geometries;
+  double plane;           // mean bed plane (bed grains) or bed surface (flat), along y
   double bed_diameter;    // d_b (length)
   double origin;          // x of bed grain 0
   bool origin_set;
-  double height_sigma;    // random bed: standard deviation of centre heights
+  double height_sigma;    // random heights: standard deviation of centre heights
   bool sigma_set;
-  int seed;
-  BEDLOAD::BedPlane bed_plane;
-  BEDLOAD::BedRow bed_row;
+  // the loops of the bed style, chosen once (the bed does not change)
+  void (FixBedloadWall::*resolve_fn)();
+  void (FixBedloadWall::*hold_resting_fn)();
+  bool (FixBedloadWall::*keep_off_fn)(int, bool);
+  BEDLOAD::BedRules bed_rules;    // restitution, plane, maxcontacts
 
   // rebound and rest
   double coeff_e, coeff_f;    // tangential and normal restitution, Eq. 3
@@ -146,19 +152,24 @@ class FixBedloadWall : public FixBedloadPerAtom {
   std::string find_coeffs(const std::string &file, const std::string &name, double *values);
   void allocate_histograms();
   void open_events();
-  void write_bedfile(long n);
+  template <class Geometry> void write_bedfile(const Geometry &bed);
   void stop_on_problem(const std::string &problem_on_root);
+  void parse_bed_style(int narg, char **arg, int &iarg);
   void build_bed();
+  template <class Model> void build_bed_as();
+  template <class Model> void select_loops();
   void save_start_of_step();
-  template <class BED> void resolve_contacts(const BED &bed);
-  template <class BED> void hold_resting(const BED &bed);
-  template <class BED> bool keep_off(const BED &bed, int i, bool move);
+  struct GrainEvents;
+  template <class Model> void resolve_contacts();
+  template <class Model> void hold_resting();
+  template <class Model> bool keep_off(int i, bool move);
   double rest_threshold(int i) const;
   void record_contact(int i, double time, const BEDLOAD::Vec3 &at, const BEDLOAD::Vec3 &normal,
                       const BEDLOAD::Vec3 &v_in, const BEDLOAD::Vec3 &v_out);
-  void record_hop(int i, double time, double x_end);
-  void start_hop(int i, double x, double time, double y);
-  void add_sample(int quantity, double value, double low, double high);
+  void record_hop(int i, double time, double x_start, double length, double height,
+                  double duration);
+  void add_sample(int quantity, double value);
+  BEDLOAD::UniformBins quantity_bins(int quantity) const;
   void reduce();
   void flush_events();
   std::string write_events(const std::vector<double> &rows);

@@ -19,11 +19,11 @@
 #include "bedload_args.h"
 #include "bedload_common.h"
 #include "bedload_compat.h"
+#include "bedload_interfaces.h"
 #include "comm.h"
 #include "domain.h"
 #include "error.h"
-#include "fix_bedload_collisions.h"
-#include "fix_bedload_wall.h"
+#include "fix.h"
 #include "force.h"
 #include "group.h"
 #include "memory.h"
@@ -94,8 +94,8 @@ PairBedloadRestitution::PairBedloadRestitution(LAMMPS *lmp) :
     changed(nullptr), recompute(nullptr), nmax_work(0), total_collisions(0.0), frozen_groupbit(0),
     comm_mode(COMM_STATE), last_impulse_step(-1), solve_count(nullptr), v_before(nullptr),
     contact_start(nullptr), run_missed(0.0), total_missed(0.0), total_unconverged(0.0),
-    total_fallbacks(0.0), missed_warned(false), inertia_rho(0.0), inertia_cm(0.0), wall(nullptr),
-    stats(nullptr)
+    total_fallbacks(0.0), missed_warned(false), inertia_rho(0.0), inertia_cm(0.0), bed(nullptr),
+    observer(nullptr)
 {
   BEDLOAD::cite_model(lmp);
   single_enable = 0;
@@ -283,27 +283,29 @@ void PairBedloadRestitution::init_style()
     check_frozen_not_moved();
   }
 
-  // same inertial mass as fix bedload/drag: m + C_M rho V; the bed, for squeezed grains
+  // what the other styles offer (bedload_interfaces.h): the fluid's inertia (the same
+  // inertial mass as fix bedload/drag's, m + C_M rho V), the bed, for grains squeezed
+  // against it, and an observer of the collisions; the first fix that offers each
   inertia_rho = inertia_cm = gravity = 0.0;
-  wall = nullptr;
-  stats = nullptr;
+  bool fluid_found = false;
+  bed = nullptr;
+  observer = nullptr;
   for (int i = 0; i < modify->nfix; i++) {
     Fix *fix = modify->fix[i];
-    if (strcmp(fix->style, "bedload/drag") == 0 && inertia_rho == 0.0) {
-      int dim = 0;
-      auto *rho = static_cast<double *>(fix->extract("rho_fluid", dim));
-      auto *cm = static_cast<double *>(fix->extract("added_mass_coeff", dim));
-      if (rho && cm) {
-        inertia_rho = *rho;
-        inertia_cm = *cm;
-      }
-      auto *g = static_cast<double *>(fix->extract("gravity", dim));
-      gravity = g ? *g : 0.0;
-    } else if (strcmp(fix->style, "bedload/wall") == 0 && !wall) {
-      wall = static_cast<FixBedloadWall *>(fix);
-    } else if (strcmp(fix->style, "bedload/collisions") == 0 && !stats) {
-      stats = static_cast<FixBedloadCollisions *>(fix);
+    int dim = 0;
+    const auto *fluid =
+        static_cast<const BEDLOAD::FluidInertia *>(fix->extract(BEDLOAD::kFluidInterface, dim));
+    if (fluid && !fluid_found) {
+      inertia_rho = fluid->rho;
+      inertia_cm = fluid->added_mass_coeff;
+      gravity = fluid->gravity;
+      fluid_found = true;
     }
+    if (!bed)
+      bed = static_cast<BEDLOAD::BedConstraint *>(fix->extract(BEDLOAD::kBedInterface, dim));
+    if (!observer)
+      observer =
+          static_cast<BEDLOAD::CollisionObserver *>(fix->extract(BEDLOAD::kObserverInterface, dim));
   }
 }
 
@@ -346,7 +348,8 @@ void PairBedloadRestitution::check_frozen_not_moved()
   const int *mask = atom->mask;
   for (int f = 0; f < modify->nfix; f++) {
     Fix *fix = modify->fix[f];
-    if (strcmp(fix->style, "bedload/drag") != 0) continue;
+    int dim = 0;
+    if (!fix->extract(BEDLOAD::kFluidInterface, dim)) continue;    // moves grains in the fluid
     const int both = frozen_groupbit | fix->groupbit;
     bigint local = 0, shared = 0;
     for (int i = 0; i < atom->nlocal; i++)
@@ -594,21 +597,19 @@ void PairBedloadRestitution::compute(int eflag, int vflag)
       Vec3 n;
       const EventKind kind = next_event(a, b, tau, n);
       // a frozen grain (keyword frozen) has infinite mass: it takes no share of the change
-      const bool a_moves = !frozen(a), b_moves = !frozen(b);
-      const double ma = a_moves ? inertial_mass(a) : 1.0, mb = b_moves ? inertial_mass(b) : 1.0;
-      const double share_a = b_moves ? (a_moves ? mb / (ma + mb) : 0.0) : 1.0;
+      const bool a_frozen = frozen(a), b_frozen = frozen(b);
+      const double ma = a_frozen ? 1.0 : inertial_mass(a), mb = b_frozen ? 1.0 : inertial_mass(b);
+      const double share_a = BEDLOAD::collision_share(ma, mb, a_frozen, b_frozen);
       const double share_b = 1.0 - share_a;
       if (kind == EVENT_COLLIDE) {
-        const Vec3 w(v[a][0] - v[b][0], v[a][1] - v[b][1], v[a][2] - v[b][2]);
-        // the change of the relative velocity, shared out by inertial mass
-        const Vec3 dw = 2.0 *
-            BEDLOAD::collision_dv1(w, n, 1.0, 1.0, e_p[type[a]][type[b]], f_p[type[a]][type[b]]);
-        const Vec3 dva = share_a * dw;
-        const Vec3 dvb = -share_b * dw;
-        if (stats) {
-          if (tag[i] < tag[j]) stats->record(a, b, tau, n, dva, dvb);
-          if (a < nlocal) stats->count(a);
-          if (b < nlocal) stats->count(b);
+        Vec3 dva, dvb;
+        BEDLOAD::collide(Vec3(v[a][0], v[a][1], v[a][2]), Vec3(v[b][0], v[b][1], v[b][2]), n, ma,
+                         mb, a_frozen, b_frozen, e_p[type[a]][type[b]], f_p[type[a]][type[b]], dva,
+                         dvb);
+        if (observer) {
+          if (tag[i] < tag[j]) observer->record(a, b, tau, n, dva, dvb);
+          if (a < nlocal) observer->count(a);
+          if (b < nlocal) observer->count(b);
         }
         for (int k = 0; k < 3; k++) {
           if (a < nlocal) {
@@ -638,9 +639,9 @@ void PairBedloadRestitution::compute(int eflag, int vflag)
       if (a < nlocal) changed[a] = 1.0;
       if (b < nlocal) changed[b] = 1.0;
       // a grain pushed into the bed stays on it
-      if (wall) {
-        if (a < nlocal) wall->keep_off_bed(a);
-        if (b < nlocal) wall->keep_off_bed(b);
+      if (bed) {
+        if (a < nlocal) bed->keep_off_bed(a);
+        if (b < nlocal) bed->keep_off_bed(b);
       }
     }
     rounds++;
@@ -852,9 +853,9 @@ bool PairBedloadRestitution::contact_solve(double &step_collisions)
     if (c.a < nlocal) contacts_here += 1.0;    // each contact once: on the lower ID's rank
     if (!c.fast || c.solve.normal_impulse <= 0.0) continue;
     if (c.a < nlocal) solved += 1.0;
-    if (stats) {
+    if (observer) {
       for (const int k : {c.a, c.b})
-        if (k < nlocal) stats->count(k);
+        if (k < nlocal) observer->count(k);
       if (c.a < nlocal) {
         // contact point: a's centre at contact, r_a back along the normal
         const int a = c.a;
@@ -862,7 +863,7 @@ bool PairBedloadRestitution::contact_solve(double &step_collisions)
         Vec3 point;
         for (int k = 0; k < 3; k++)
           point[k] = x[a][k] - back * v_before[3 * a + k] - atom->radius[a] * c.solve.normal[k];
-        stats->record_point(point);
+        observer->record_point(point);
       }
     }
   }
@@ -883,7 +884,7 @@ bool PairBedloadRestitution::contact_solve(double &step_collisions)
     changed[i] = 1.0;    // a candidate of the position projection
     // a grain the solve moved into the bed goes back on it (one it did not move keeps its
     // velocity: into the bed, that is an impact for fix bedload/wall in the next step)
-    if (wall && displaced) wall->keep_off_bed(i);
+    if (bed && displaced) bed->keep_off_bed(i);
   }
   comm_mode = COMM_POS;
   BEDLOAD::forward_comm(comm, this);
@@ -981,9 +982,9 @@ int PairBedloadRestitution::velocity_iterations(double velocity_tolerance, bool 
     double global = residual;
     MPI_Allreduce(&residual, &global, 1, MPI_DOUBLE, MPI_MAX, world);
     apply_increments(true);
-    if (wall)
+    if (bed)
       for (int i = 0; i < nlocal; i++)
-        if (solve_count[i] > 0.0) wall->hold_on_bed(i);
+        if (solve_count[i] > 0.0) bed->hold_on_bed(i);
     comm_mode = COMM_VEL;
     BEDLOAD::forward_comm(comm, this);
     if (global <= velocity_tolerance) return it;
@@ -1041,7 +1042,7 @@ int PairBedloadRestitution::position_iterations(double &worst)
       for (int i = 0; i < nlocal; i++)
         if (recompute[i]) {    // pushed in this pass
           changed[i] = 1.0;
-          if (wall) wall->keep_off_bed(i);
+          if (bed) bed->keep_off_bed(i);
         }
       comm_mode = COMM_POS;
       BEDLOAD::forward_comm(comm, this);
@@ -1312,6 +1313,9 @@ double PairBedloadRestitution::memory_usage()
 
 void *PairBedloadRestitution::extract(const char *name, int &dim)
 {
+  dim = 0;
+  // a style that resolves collisions and reports them to a BEDLOAD::CollisionObserver
+  if (strcmp(name, BEDLOAD::kColliderInterface) == 0) return this;
   dim = 2;
   if (strcmp(name, "e_p") == 0) return e_p;
   if (strcmp(name, "f_p") == 0) return f_p;

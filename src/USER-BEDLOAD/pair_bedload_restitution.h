@@ -19,6 +19,7 @@ PairStyle(bedload/restitution,PairBedloadRestitution);
 #include "pair.h"
 
 #include "bedload_contact.h"
+#include "bedload_interfaces.h"
 #include "bedload_kernels.h"
 
 #include <cstdint>
@@ -129,9 +130,9 @@ class PairBedloadRestitution : public Pair {
   double rest_speed(int a, int b) const;
   void warn_missed(bool at_end);
 
-  double inertia_rho, inertia_cm;       // added mass from fix bedload/drag (0 without)
-  class FixBedloadWall *wall;           // bed constraint for grains squeezed against it
-  class FixBedloadCollisions *stats;    // optional per-atom counts, histogram, events
+  double inertia_rho, inertia_cm;          // added mass from fix bedload/drag (0 without)
+  BEDLOAD::BedConstraint *bed;             // for grains squeezed against the bed (or none)
+  BEDLOAD::CollisionObserver *observer;    // counts, histogram, events (or none)
 
   void allocate();
   void grow_work();
