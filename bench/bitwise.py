@@ -40,6 +40,9 @@ SCENES = {
                                                    bed="random")),
     "multi-flat": ("bedload", "in.bedload", dict(SHORT, bl_run=1, mode="multi", bed="flat")),
     "multi-dense": ("bedload", "in.bedload", dict(SHORT, bl_run=5, mode="multi", grains=500)),
+    # a grain diameter that is not a power of 2, so that d^3 and pi/6 d^3 round
+    "multi-d037": ("bedload", "in.bedload", dict(SHORT, bl_run=3, mode="multi", d=0.37,
+                                                 length=60, grains=300)),
     "multi-nosolve": ("bedload", "in.bedload", dict(SHORT, bl_run=4, mode="multi",
                                                     solve="no", rest=0)),
 }

@@ -52,11 +52,13 @@ inline double near_pair_target(double wn0, double allowed_approach, double f_p, 
   return rebounds ? wn0 - allowed_approach : -allowed_approach;
 }
 
-// Submerged weight per inertial mass of a grain of mass m and volume V in a fluid of
-// density rho with added-mass coefficient C_M: g' = g (m - rho V) / (m + C_M rho V).
-inline double submerged_gravity(double g, double mass, double volume, double rho, double cm)
+// Submerged weight per inertial mass of a grain of mass m and diameter d in the fluid:
+// g' = g (m - rho V) / (m + C_M rho V), with the inertial mass every style uses (0 when the
+// fluid's weight is off).
+inline double submerged_gravity(double mass, double diameter, const FluidInertia &fluid)
 {
-  return g * (mass - rho * volume) / (mass + cm * rho * volume);
+  return fluid.gravity * submerged_mass(mass, diameter, fluid) /
+      inertial_mass(mass, diameter, fluid);
 }
 
 // One contact of the solve between grains a and b (normal n from b to a), with w0 the

@@ -78,12 +78,11 @@ FixBedloadWall::FixBedloadWall(LAMMPS *lmp, int narg, char **arg) :
     FixBedloadPerAtom(lmp, narg, arg, NCOL), bed_model(BEDLOAD::BED_BedFlat), plane(0.0),
     bed_diameter(0.0), origin(0.0), origin_set(false), height_sigma(0.0), sigma_set(false),
     resolve_fn(nullptr), hold_resting_fn(nullptr), keep_off_fn(nullptr), coeff_e(0.0), coeff_f(0.0),
-    coeffs_set(false), rest_speed(0.0), rest_auto(true), max_contacts(10), gravity(0.0),
-    rho_fluid(0.0), added_mass_coeff(0.0), nbins(50), vmax(0.0), lmax(0.0), hmax(0.0),
-    vmax_set(false), lmax_set(false), hmax_set(false), sums{}, step_contacts(0), step_projected(0),
-    step_max_contacts(0), reduced_sums{}, reduced_step{}, reduced_at(-1), clock(0.0),
-    time_offset(0.0), restart_time_pending(false), restart_time(0.0), restart_step(0),
-    events_every(100), events_fp(nullptr)
+    coeffs_set(false), rest_speed(0.0), rest_auto(true), max_contacts(10), nbins(50), vmax(0.0),
+    lmax(0.0), hmax(0.0), vmax_set(false), lmax_set(false), hmax_set(false), sums{},
+    step_contacts(0), step_projected(0), step_max_contacts(0), reduced_sums{}, reduced_step{},
+    reduced_at(-1), clock(0.0), time_offset(0.0), restart_time_pending(false), restart_time(0.0),
+    restart_step(0), events_every(100), events_fp(nullptr)
 {
   BEDLOAD::cite_model(lmp);
   BEDLOAD::require_sphere_grains(lmp, kStyle);
@@ -607,18 +606,17 @@ void FixBedloadWall::init()
 {
   // the fluid's inertia (bedload_interfaces.h): the first fix that offers one with the
   // submerged weight on
-  gravity = rho_fluid = added_mass_coeff = 0.0;
+  fluid = BEDLOAD::FluidInertia();
   for (int i = 0; i < modify->nfix; i++) {
     int dim = 0;
-    const auto *fluid = static_cast<const BEDLOAD::FluidInertia *>(
+    const auto *offered = static_cast<const BEDLOAD::FluidInertia *>(
         modify->fix[i]->extract(BEDLOAD::kFluidInterface, dim));
-    if (fluid && fluid->gravity > 0.0) {
-      gravity = fluid->gravity;
-      rho_fluid = fluid->rho;
-      added_mass_coeff = fluid->added_mass_coeff;
+    if (offered && offered->gravity > 0.0) {
+      fluid = *offered;
       break;
     }
   }
+  const double gravity = fluid.gravity;
   if (rest_auto && gravity <= 0.0)
     error->all(FLERR,
                "fix bedload/wall: 'rest auto' needs a fix bedload/drag with weight on; "
@@ -741,8 +739,7 @@ double FixBedloadWall::rest_threshold(int i) const
 {
   if (!rest_auto) return rest_speed;
   const double d = 2.0 * atom->radius[i];
-  const double g_eff = BEDLOAD::submerged_gravity(
-      gravity, atom->rmass[i], BEDLOAD::sphere_volume(d), rho_fluid, added_mass_coeff);
+  const double g_eff = BEDLOAD::submerged_gravity(atom->rmass[i], d, fluid);
   return BEDLOAD::hop_rest_speed(g_eff, d);
 }
 

@@ -98,10 +98,10 @@ class FixBedloadWall : public FixBedloadPerAtom, public BEDLOAD::BedConstraint {
   // rebound and rest
   double coeff_e, coeff_f;    // tangential and normal restitution, Eq. 3
   bool coeffs_set;
-  double rest_speed;    // normal rebound speed below which a grain rests (velocity)
-  bool rest_auto;       // threshold from the submerged weight: sqrt(2 g' 0.01 d)
-  int max_contacts;     // per grain and step before the grain is placed on the bed
-  double gravity, rho_fluid, added_mass_coeff;    // from fix bedload/drag (rest auto)
+  double rest_speed;              // normal rebound speed below which a grain rests (velocity)
+  bool rest_auto;                 // threshold from the submerged weight: sqrt(2 g' 0.01 d)
+  int max_contacts;               // per grain and step before the grain is placed on the bed
+  BEDLOAD::FluidInertia fluid;    // of fix bedload/drag with weight on (rest auto), or zeros
 
   // histograms
   int nbins;

@@ -89,13 +89,12 @@ enum {
 PairBedloadRestitution::PairBedloadRestitution(LAMMPS *lmp) :
     Pair(lmp), e_p(nullptr), f_p(nullptr), cut(nullptr), maxrad(nullptr),
     max_rounds(kDefaultRounds), overlap_tolerance(0.01), solve_enabled(true),
-    max_iterations(kDefaultIterations), rest_auto(true), rest_speed_set(0.0), gravity(0.0),
-    path_start(nullptr), best_tau(nullptr), best_partner(nullptr), best_index(nullptr),
-    changed(nullptr), recompute(nullptr), nmax_work(0), total_collisions(0.0), frozen_groupbit(0),
+    max_iterations(kDefaultIterations), rest_auto(true), rest_speed_set(0.0), path_start(nullptr),
+    best_tau(nullptr), best_partner(nullptr), best_index(nullptr), changed(nullptr),
+    recompute(nullptr), nmax_work(0), total_collisions(0.0), frozen_groupbit(0),
     comm_mode(COMM_STATE), last_impulse_step(-1), solve_count(nullptr), v_before(nullptr),
     contact_start(nullptr), run_missed(0.0), total_missed(0.0), total_unconverged(0.0),
-    total_fallbacks(0.0), missed_warned(false), inertia_rho(0.0), inertia_cm(0.0), bed(nullptr),
-    observer(nullptr)
+    total_fallbacks(0.0), missed_warned(false), bed(nullptr), observer(nullptr)
 {
   BEDLOAD::cite_model(lmp);
   single_enable = 0;
@@ -286,7 +285,7 @@ void PairBedloadRestitution::init_style()
   // what the other styles offer (bedload_interfaces.h): the fluid's inertia (the same
   // inertial mass as fix bedload/drag's, m + C_M rho V), the bed, for grains squeezed
   // against it, and an observer of the collisions; the first fix that offers each
-  inertia_rho = inertia_cm = gravity = 0.0;
+  fluid = BEDLOAD::FluidInertia();    // none: the grains' own masses, no rest rule
   bool fluid_found = false;
   bed = nullptr;
   observer = nullptr;
@@ -296,9 +295,7 @@ void PairBedloadRestitution::init_style()
     const auto *fluid =
         static_cast<const BEDLOAD::FluidInertia *>(fix->extract(BEDLOAD::kFluidInterface, dim));
     if (fluid && !fluid_found) {
-      inertia_rho = fluid->rho;
-      inertia_cm = fluid->added_mass_coeff;
-      gravity = fluid->gravity;
+      this->fluid = *fluid;
       fluid_found = true;
     }
     if (!bed)
@@ -420,13 +417,12 @@ void PairBedloadRestitution::grow_work()
 double PairBedloadRestitution::rest_speed(int a, int b) const
 {
   if (!rest_auto) return rest_speed_set;
-  if (gravity <= 0.0) return 0.0;
+  if (fluid.gravity <= 0.0) return 0.0;
   double speed = 0.0;
   for (const int i : {a, b}) {
     if (frozen(i)) continue;
     const double d = 2.0 * atom->radius[i];
-    const double g_eff = BEDLOAD::submerged_gravity(
-        gravity, atom->rmass[i], BEDLOAD::sphere_volume(d), inertia_rho, inertia_cm);
+    const double g_eff = BEDLOAD::submerged_gravity(atom->rmass[i], d, fluid);
     speed = std::max(speed, BEDLOAD::rest_speed(g_eff, update->dt));
   }
   return speed;
@@ -434,7 +430,7 @@ double PairBedloadRestitution::rest_speed(int a, int b) const
 
 double PairBedloadRestitution::inertial_mass(int i) const
 {
-  return atom->rmass[i] + inertia_cm * inertia_rho * BEDLOAD::sphere_volume(2.0 * atom->radius[i]);
+  return BEDLOAD::inertial_mass(atom->rmass[i], 2.0 * atom->radius[i], fluid);
 }
 
 /* ----------------------------------------------------------------------

@@ -65,7 +65,6 @@ class PairBedloadRestitution : public Pair {
   int max_iterations;          // most iterations of each phase of the contact solve
   bool rest_auto;              // rest speed from the submerged weight (keyword rest)
   double rest_speed_set;       // rest speed given by the user (velocity)
-  double gravity;              // from fix bedload/drag's weight (0 without)
 
   // per-atom work arrays (local + ghost): fraction of the step at which the grain's
   // current straight path starts, and its best event of the round
@@ -130,8 +129,8 @@ class PairBedloadRestitution : public Pair {
   double rest_speed(int a, int b) const;
   void warn_missed(bool at_end);
 
-  double inertia_rho, inertia_cm;          // added mass from fix bedload/drag (0 without)
-  BEDLOAD::BedConstraint *bed;             // for grains squeezed against the bed (or none)
+  BEDLOAD::FluidInertia fluid;    // of fix bedload/drag (none: zeros, the grains' own masses)
+  BEDLOAD::BedConstraint *bed;    // for grains squeezed against the bed (or none)
   BEDLOAD::CollisionObserver *observer;    // counts, histogram, events (or none)
 
   void allocate();

@@ -173,7 +173,7 @@ TEST(ContactSolve, RestRuleFollowsTheBedAndTheStep)
   // reference grains (doc/model.md, section 5): g' = g (s - 1) / (s + C_M), s = 2.65, C_M = 0.5
   const double g = 980.0, d = 0.5, rho = 1.0, cm = 0.5;
   const double volume = BEDLOAD::sphere_volume(d), mass = 2.65 * volume;
-  const double g_eff = BEDLOAD::submerged_gravity(g, mass, volume, rho, cm);
+  const double g_eff = BEDLOAD::submerged_gravity(mass, d, BEDLOAD::fluid_inertia(rho, cm, g));
   EXPECT_NEAR(g_eff, g * 1.65 / 3.15, 1e-12 * g);
   // the bed's rule sqrt(2 g' 0.01 d); the pair's g' dt (vanishing with the step)
   EXPECT_NEAR(BEDLOAD::hop_rest_speed(g_eff, d), std::sqrt(2.0 * g_eff * 0.01 * d), 1e-12);
