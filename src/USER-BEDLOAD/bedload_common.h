@@ -15,6 +15,7 @@
 
 #include <algorithm>
 #include <initializer_list>
+#include <new>
 #include <vector>
 
 namespace BEDLOAD {
@@ -40,6 +41,21 @@ inline void require_sphere_grains(LAMMPS_NS::LAMMPS *lmp, const char *command)
                     "{} requires per-atom radius and mass (atom_style sphere), atom_style {} "
                     "has none",
                     command, lmp->atom->atom_style);
+}
+
+// Runs `allocate` (which may throw std::bad_alloc) on every rank; whether it worked on all
+// (collective: a style that runs out of memory on one rank stops on all with an error).
+template <class Allocate> bool allocated_everywhere(MPI_Comm world, Allocate allocate)
+{
+  int allocated = 1;
+  try {
+    allocate();
+  } catch (std::bad_alloc &) {
+    allocated = 0;
+  }
+  int everywhere = 0;
+  MPI_Allreduce(&allocated, &everywhere, 1, MPI_INT, MPI_MIN, world);
+  return everywhere != 0;
 }
 
 // Event rows (width doubles each) of every rank, gathered on rank 0 and sorted there by

@@ -102,8 +102,14 @@ FixBedloadCollisions::FixBedloadCollisions(LAMMPS *lmp, int narg, char **arg) :
   bins.low = ylo;
   bins.high = yhi;
   bins.nbins = nbins;
-  histogram.assign(nbins, 0.0);
-  reduced_histogram.assign(nbins, 0.0);
+  if (!BEDLOAD::allocated_everywhere(world, [&] {
+        histogram.assign(nbins, 0.0);
+        reduced_histogram.assign(nbins, 0.0);
+      }))
+    error->all(FLERR,
+               "{}: out of memory for the histogram of keyword 'histogram' with nbins {} ({:.0f} "
+               "MB per rank); use fewer bins",
+               kStyle, nbins, 2.0 * nbins * sizeof(double) / 1e6);
   for (int i = 0; i < atom->nlocal; i++) peratom[i][0] = 0.0;
 
   if (!events_path.empty()) {

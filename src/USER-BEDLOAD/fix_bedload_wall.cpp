@@ -57,19 +57,6 @@ const char *const kKeywords =
     "plane, diameter, origin, sigma, restitution, coeffs, rest, maxcontacts, histogram, "
     "events, bedfile";
 
-// runs `allocate` (which may throw std::bad_alloc) on every rank; whether it worked on all
-template <class Allocate> bool allocated_everywhere(MPI_Comm world, Allocate allocate)
-{
-  int allocated = 1;
-  try {
-    allocate();
-  } catch (std::bad_alloc &) {
-    allocated = 0;
-  }
-  int everywhere = 0;
-  MPI_Allreduce(&allocated, &everywhere, 1, MPI_INT, MPI_MIN, world);
-  return everywhere != 0;
-}
 }    // namespace
 
 /* ---------------------------------------------------------------------- */
@@ -424,7 +411,7 @@ std::string FixBedloadWall::find_coeffs(const std::string &file, const std::stri
 void FixBedloadWall::allocate_histograms()
 {
   const size_t size = static_cast<size_t>(NQ) * nbins;
-  if (!allocated_everywhere(world, [&] {
+  if (!BEDLOAD::allocated_everywhere(world, [&] {
         histogram.assign(size, 0.0);
         reduced_histogram.assign(size, 0.0);
       }))
@@ -520,7 +507,7 @@ template <class Model> void FixBedloadWall::build_bed_as()
   spec.length = length;
   spec.count = n;
   std::vector<double> heights;
-  if (!allocated_everywhere(world, [&] {
+  if (!BEDLOAD::allocated_everywhere(world, [&] {
         heights = Model::heights(spec);
         geometry = Model::make(spec, heights);
       }))
@@ -1076,7 +1063,7 @@ void FixBedloadWall::write_restart(FILE *fp)
   // layout (version 2): -2, nbins, sums, histogram counts, clock, event time, step
   const size_t head = 2, counts = NSUM + histogram.size();
   std::vector<double> list, local;
-  if (!allocated_everywhere(world, [&] {
+  if (!BEDLOAD::allocated_everywhere(world, [&] {
         list.assign(head + counts + 3, 0.0);
         local.assign(counts, 0.0);
       }))
