@@ -7,7 +7,8 @@
      struct FlowLog {
        static SubModelInfo info();     // keyword, coefficients (name, range), usage
        static std::string check(const CoeffValues &, const ModelContext &);
-                                       // combinations of coefficients: the problem, "" if none
+                                       // combinations of coefficients: the problem, "" if none,
+                                       // worded to follow "keyword '<keyword>' " in a message
        static FlowLog make(const CoeffValues &);    // from checked coefficients
        ... inline kernel(s) the style's templated loops call ...
      };
@@ -24,6 +25,9 @@
 
 #include "bedload_range.h"
 
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <string>
 
@@ -131,6 +135,37 @@ inline std::string model_names(const SubModelInfo *models, int count)
     text += models[k].name;
   }
   return text;
+}
+
+// `value` in a message, as LAMMPS's fmt writes a double: the fewest digits that read back
+// as the same number, fixed-point from 1e-4 to 1e16 ("20", "0.1", "-0.25"), else with an
+// exponent ("1e+200"), and "inf", "nan".
+inline std::string number_text(double value)
+{
+  char buffer[64];
+  if (!std::isfinite(value)) {
+    std::snprintf(buffer, sizeof buffer, "%g", value);
+    return buffer;
+  }
+  int digits = 1;
+  for (; digits < 17; digits++) {
+    std::snprintf(buffer, sizeof buffer, "%.*e", digits - 1, value);
+    if (std::strtod(buffer, nullptr) == value) break;
+  }
+  std::snprintf(buffer, sizeof buffer, "%.*e", digits - 1, value);
+  const int exponent = std::atoi(std::strchr(buffer, 'e') + 1);
+  if (exponent >= -4 && exponent < 16 && exponent + 1 > digits) digits = exponent + 1;
+  std::snprintf(buffer, sizeof buffer, "%.*g", digits, value);
+  return buffer;
+}
+
+// A value a sub-model derives from its coefficients (a product, a folded constant) that must
+// be finite and within `range`: the problem ("<what> must be <range>, got <value>"), empty
+// when there is none.
+inline std::string value_problem(const std::string &what, double value, const Range &range)
+{
+  if (std::isfinite(value) && range.holds(value)) return std::string();
+  return what + " must be " + range.text() + ", got " + number_text(value);
 }
 
 }    // namespace BEDLOAD

@@ -1,7 +1,9 @@
 /* ----------------------------------------------------------------------
    BEDLOAD: Lagrangian bed-load sediment transport for LAMMPS.
    fix bedload/drag: fluid forces of doc/model.md, Eq. 1 with an exponential
-   (exponential-time-differencing) velocity-Verlet integrator.
+   (exponential-time-differencing) velocity-Verlet integrator. The flow
+   profile and the drag law are sub-models (bedload_flow.h,
+   bedload_drag_law.h, listed in bedload_submodel_list.h).
 ------------------------------------------------------------------------- */
 
 #include "fix_bedload_drag.h"
@@ -10,6 +12,7 @@
 #include "bedload_args.h"
 #include "bedload_common.h"
 #include "bedload_interfaces.h"
+#include "citeme.h"
 #include "comm.h"
 #include "domain.h"
 #include "error.h"
@@ -24,17 +27,35 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <limits>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
+using BEDLOAD::CoeffValues;
+using BEDLOAD::SubModelInfo;
 using BEDLOAD::Vec3;
 
 namespace {
 const char kStyle[] = "fix bedload/drag";
+
+// the fix's own keywords with numbers, read like the coefficients of a sub-model
+const BEDLOAD::Coeff kFluidCoeffs[] = {
+    BEDLOAD::number_coeff("density rho", BEDLOAD::positive()),
+    BEDLOAD::number_coeff("kinematic viscosity nu", BEDLOAD::positive())};
+const SubModelInfo kFluid = {"fluid", 2, kFluidCoeffs, "rho nu"};
+const BEDLOAD::Coeff kAddedMassCoeffs[] = {BEDLOAD::number_coeff("CM", BEDLOAD::non_negative())};
+const SubModelInfo kAddedMass = {"addedmass", 1, kAddedMassCoeffs, "CM"};
+const BEDLOAD::Coeff kWeightCoeffs[] = {
+    BEDLOAD::number_coeff("gravity g", BEDLOAD::positive()),
+    BEDLOAD::number_coeff("direction gx", BEDLOAD::any_finite()),
+    BEDLOAD::number_coeff("direction gy", BEDLOAD::any_finite()),
+    BEDLOAD::number_coeff("direction gz", BEDLOAD::any_finite())};
+const SubModelInfo kWeight = {"weight", 4, kWeightCoeffs, "g gx gy gz (or 'off')"};
 
 int axis_index(const char *name)
 {
@@ -43,26 +64,32 @@ int axis_index(const char *name)
   if (strcmp(name, "z") == 0) return 2;
   return -1;
 }
+
+// the loops of 'drag off' leave the drag out at compile time
+template <class Law> constexpr bool drags()
+{
+  return !std::is_same<Law, BEDLOAD::DragOff>::value;
+}
 }    // namespace
 
 /* ---------------------------------------------------------------------- */
 
 FixBedloadDrag::FixBedloadDrag(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), rho_fluid(-1.0), nu_fluid(-1.0), drag_on(true), added_mass_coeff(0.5),
-    weight_on(false), gravity(0.0), weight_dir(0.0, -1.0, 0.0), flow_style(FLOW_NONE),
-    streamwise_axis(0), vertical_axis(1),
-    flow_uniform(Vec3::Zero()), flow_var_index{-1, -1, -1}, flow_var_atom{false, false, false},
-    flow_var_value(Vec3::Zero()), dtv(0.0), dtf(0.0), added_mass_per_d3(0.0),
-    displaced_mass_per_d3(0.0), weight_accel(Vec3::Zero()), fluid_state(nullptr),
-    flow_height(nullptr),
+    Fix(lmp, narg, arg), rho_fluid(-1.0), nu_fluid(-1.0), added_mass_coeff(0.5), weight_on(false),
+    gravity(0.0), weight_dir(0.0, -1.0, 0.0), flow_id(BEDLOAD::FlowNoneId),
+    law_id(BEDLOAD::DragLinearId), drag_on(true), flow_uses_axes(false), flow_num_variables(0),
+    flow_var_coeff{0, 0, 0}, flow_var_index{-1, -1, -1}, flow_var_atom{false, false, false},
+    flow_var_value(Vec3::Zero()), dtv(0.0), dtf(0.0), weight_accel(Vec3::Zero()),
+    fluid_state(nullptr), flow_height(nullptr),
     nmax_state(0), force_local{0, 0, 0, 0, 0, 0}, force_total{0, 0, 0, 0, 0, 0},
-    force_reduced(false)
+    force_reduced(false), first_half_loop(nullptr), second_half_loop(nullptr),
+    store_outputs_loop(nullptr)
 {
   BEDLOAD::cite_model(lmp);
   BEDLOAD::require_sphere_grains(lmp, "fix bedload/drag");
 
   parse_args(narg, arg);
-  fold_constants();    // other styles read the fluid's inertia at their init
+  fold_constants();    // "bedload/fluid" holds the fluid from now on
 
   time_integrate = 1;
   dynamic_group_allow = 1;
@@ -92,30 +119,17 @@ FixBedloadDrag::~FixBedloadDrag()
   memory->destroy(flow_height);
 }
 
-/* ---------------------------------------------------------------------- */
+/* ----------------------------------------------------------------------
+   keywords: the numbers of each go through read_coeffs() (bedload_submodel.h), the
+   drag law and the flow profile through their tables
+------------------------------------------------------------------------- */
 
 void FixBedloadDrag::parse_args(int narg, char **arg)
 {
-  using BEDLOAD::any_finite;
-  using BEDLOAD::non_negative;
-  using BEDLOAD::positive;
-  const int dim = domain->dimension;
   bool have_fluid = false, have_axes = false;
   std::vector<std::string> seen;    // keywords given so far: each at most once
+  CoeffValues values;
   int iarg = 3;
-
-  // number of values following keyword arg[iarg]; stops with a message naming them
-  auto need = [&](const char *keyword, int count, const char *names) {
-    if (iarg + count >= narg)
-      error->all(FLERR, "fix bedload/drag: keyword '{}' needs {} value(s): {}", keyword, count,
-                 names);
-  };
-  // value arg[i], named `name` of keyword `keyword`, finite and within `range`
-  auto number = [&](int i, const char *keyword, const char *name, const BEDLOAD::Range &range) {
-    return BEDLOAD::number_arg(lmp, kStyle, fmt::format("keyword '{}' {}", keyword, name), arg[i],
-                               range);
-  };
-
   while (iarg < narg) {
     const char *keyword = arg[iarg];
     if (std::find(seen.begin(), seen.end(), keyword) != seen.end())
@@ -125,131 +139,21 @@ void FixBedloadDrag::parse_args(int narg, char **arg)
                  keyword);
     seen.emplace_back(keyword);
     if (strcmp(keyword, "fluid") == 0) {
-      need("fluid", 2, "rho nu");
-      rho_fluid = number(iarg + 1, "fluid", "density rho", positive());
-      nu_fluid = number(iarg + 2, "fluid", "kinematic viscosity nu", positive());
+      iarg += 1 + read_values("fluid", kFluid, iarg + 1, narg, arg, values);
+      rho_fluid = values.number[0];
+      nu_fluid = values.number[1];
       have_fluid = true;
-      iarg += 3;
     } else if (strcmp(keyword, "drag") == 0) {
-      if (iarg + 1 < narg && strcmp(arg[iarg + 1], "off") == 0) {
-        drag_on = false;
-        iarg += 2;
-        continue;
-      }
-      need("drag", 2, "CDinf cRe (or 'off')");
-      drag_law.cd_inf = number(iarg + 1, "drag", "CDinf", non_negative());
-      drag_law.c_re = number(iarg + 2, "drag", "cRe", non_negative());
-      if (drag_law.cd_inf == 0.0 && drag_law.c_re == 0.0)
-        error->all(FLERR,
-                   "fix bedload/drag: keyword 'drag' needs CDinf >= 0 and cRe >= 0, not both 0 "
-                   "(use 'drag off'), got {} {}",
-                   arg[iarg + 1], arg[iarg + 2]);
-      drag_on = true;
-      iarg += 3;
+      iarg += parse_drag(iarg, narg, arg);
     } else if (strcmp(keyword, "addedmass") == 0) {
-      need("addedmass", 1, "CM");
-      added_mass_coeff = number(iarg + 1, "addedmass", "CM", non_negative());
-      iarg += 2;
+      iarg += 1 + read_values("addedmass", kAddedMass, iarg + 1, narg, arg, values);
+      added_mass_coeff = values.number[0];
     } else if (strcmp(keyword, "weight") == 0) {
-      if (iarg + 1 < narg && strcmp(arg[iarg + 1], "off") == 0) {
-        weight_on = false;
-        iarg += 2;
-        continue;
-      }
-      need("weight", 4, "g gx gy gz (or 'off')");
-      gravity = number(iarg + 1, "weight", "gravity g", positive());
-      weight_dir = Vec3(number(iarg + 2, "weight", "direction gx", any_finite()),
-                        number(iarg + 3, "weight", "direction gy", any_finite()),
-                        number(iarg + 4, "weight", "direction gz", any_finite()));
-      const double length = weight_dir.norm();
-      if (length == 0.0)
-        error->all(FLERR,
-                   "fix bedload/drag: keyword 'weight' needs a non-zero direction gx gy gz, got "
-                   "{} {} {}",
-                   arg[iarg + 2], arg[iarg + 3], arg[iarg + 4]);
-      if (!std::isfinite(length))
-        error->all(FLERR,
-                   "fix bedload/drag: keyword 'weight' direction gx gy gz must have a finite "
-                   "length (it is normalized), got {} {} {}",
-                   arg[iarg + 2], arg[iarg + 3], arg[iarg + 4]);
-      if (dim == 2 && weight_dir[2] != 0.0)
-        error->all(FLERR,
-                   "fix bedload/drag: keyword 'weight' direction must have gz = 0 in 2d, got {}",
-                   arg[iarg + 4]);
-      weight_dir.normalize();
-      weight_on = true;
-      iarg += 5;
+      iarg += parse_weight(iarg, narg, arg);
     } else if (strcmp(keyword, "flow") == 0) {
-      if (iarg + 1 >= narg)
-        error->all(FLERR,
-                   "fix bedload/drag: keyword 'flow' needs a style: none, uniform, log or "
-                   "variable");
-      const char *style = arg[iarg + 1];
-      if (strcmp(style, "none") == 0) {
-        flow_style = FLOW_NONE;
-        iarg += 2;
-      } else if (strcmp(style, "uniform") == 0) {
-        iarg++;
-        need("flow uniform", 3, "Ux Uy Uz");
-        flow_uniform = Vec3(number(iarg + 1, "flow uniform", "Ux", any_finite()),
-                            number(iarg + 2, "flow uniform", "Uy", any_finite()),
-                            number(iarg + 3, "flow uniform", "Uz", any_finite()));
-        if (dim == 2 && flow_uniform[2] != 0.0)
-          error->all(FLERR, "fix bedload/drag: keyword 'flow uniform' needs Uz = 0 in 2d, got {}",
-                     arg[iarg + 3]);
-        BEDLOAD::check_value(lmp, kStyle, "keyword 'flow uniform' speed |(Ux, Uy, Uz)|",
-                             flow_uniform.norm(), non_negative());
-        flow_style = FLOW_UNIFORM;
-        iarg += 4;
-      } else if (strcmp(style, "log") == 0) {
-        iarg++;
-        need("flow log", 4, "ustar kappa ks datum");
-        log_law.ustar = number(iarg + 1, "flow log", "ustar", non_negative());
-        log_law.kappa = number(iarg + 2, "flow log", "kappa", positive());
-        log_law.ks = number(iarg + 3, "flow log", "roughness ks", positive());
-        log_law.datum = number(iarg + 4, "flow log", "datum", any_finite());
-        BEDLOAD::check_value(lmp, kStyle, "keyword 'flow log' ustar/kappa",
-                             log_law.ustar / log_law.kappa, non_negative());
-        flow_style = FLOW_LOG;
-        iarg += 5;
-      } else if (strcmp(style, "variable") == 0) {
-        iarg++;
-        need("flow variable", 3, "v_Ux v_Uy v_Uz (each v_name or NULL)");
-        for (int k = 0; k < 3; k++) {
-          const char *value = arg[iarg + 1 + k];
-          if (strcmp(value, "NULL") == 0) {
-            flow_var_name[k].clear();
-          } else if (strncmp(value, "v_", 2) == 0 && value[2] != '\0') {
-            flow_var_name[k] = value + 2;
-          } else {
-            error->all(FLERR,
-                       "fix bedload/drag: keyword 'flow variable' needs v_name or NULL for "
-                       "each component, got {}",
-                       value);
-          }
-        }
-        if (dim == 2 && !flow_var_name[2].empty())
-          error->all(FLERR, "fix bedload/drag: keyword 'flow variable' needs NULL for Uz in 2d");
-        flow_style = FLOW_VARIABLE;
-        iarg += 4;
-      } else {
-        error->all(FLERR,
-                   "fix bedload/drag: unknown flow style '{}' (valid: none, uniform, log, "
-                   "variable)",
-                   style);
-      }
+      iarg += parse_flow(iarg, narg, arg);
     } else if (strcmp(keyword, "axes") == 0) {
-      need("axes", 2, "streamwise vertical (x, y or z)");
-      streamwise_axis = axis_index(arg[iarg + 1]);
-      vertical_axis = axis_index(arg[iarg + 2]);
-      if (streamwise_axis < 0 || vertical_axis < 0 || streamwise_axis == vertical_axis)
-        error->all(FLERR,
-                   "fix bedload/drag: keyword 'axes' needs two different axes among x y z, "
-                   "got {} {}",
-                   arg[iarg + 1], arg[iarg + 2]);
-      if (dim == 2 && (streamwise_axis == 2 || vertical_axis == 2))
-        error->all(FLERR, "fix bedload/drag: keyword 'axes' must use x and y in 2d, got {} {}",
-                   arg[iarg + 1], arg[iarg + 2]);
+      parse_axes(iarg, narg, arg);
       have_axes = true;
       iarg += 3;
     } else {
@@ -261,22 +165,173 @@ void FixBedloadDrag::parse_args(int narg, char **arg)
   }
 
   if (!have_fluid) error->all(FLERR, "fix bedload/drag: keyword 'fluid rho nu' is required");
-  if (have_axes && flow_style != FLOW_LOG)
+  if (have_axes && !flow_uses_axes)
     error->all(FLERR,
                "fix bedload/drag: keyword 'axes' orients the log law and needs 'flow log' (the "
                "flow is {} here)",
-               flow_style == FLOW_NONE          ? "none"
-                   : flow_style == FLOW_UNIFORM ? "uniform"
-                                                : "variable");
+               BEDLOAD::flow_profiles()[flow_id].name);
+}
 
-  if (flow_style == FLOW_LOG) {
-    const double top = domain->boxhi[vertical_axis];
-    if (log_law.datum + log_law.ks / 30.0 >= top)
+/* ----------------------------------------------------------------------
+   the values of `keyword` from arg[first], as `info` lists them (read_coeffs); returns
+   how many there are
+------------------------------------------------------------------------- */
+
+int FixBedloadDrag::read_values(const std::string &keyword, const SubModelInfo &info, int first,
+                                int narg, char **arg, CoeffValues &values)
+{
+  const std::string problem =
+      BEDLOAD::read_coeffs(keyword, info, arg + first, narg - first, values);
+  if (!problem.empty()) error->all(FLERR, "fix bedload/drag: {}", problem);
+  return info.num_coeffs;
+}
+
+// the coefficients of sub-model `Model` (keyword as messages name it: "flow log"), checked
+// alone and together, into the fix's object of that sub-model
+template <class Model>
+int FixBedloadDrag::read_model(const std::string &keyword, const SubModelInfo &info, int first,
+                               int narg, char **arg, CoeffValues &values)
+{
+  const int count = read_values(keyword, info, first, narg, arg, values);
+  BEDLOAD::ModelContext context;
+  context.dimension = domain->dimension;
+  const std::string problem = Model::check(values, context);
+  if (!problem.empty()) error->all(FLERR, "fix bedload/drag: keyword '{}' {}", keyword, problem);
+  model<Model>() = Model::make(values);
+  return count;
+}
+
+/* ----------------------------------------------------------------------
+   drag off, drag LAW values, or drag CDinf cRe: the linear law, in the form from before
+   there were laws (its messages name keyword 'drag'); returns the words read
+------------------------------------------------------------------------- */
+
+int FixBedloadDrag::parse_drag(int iarg, int narg, char **arg)
+{
+  const char *word = (iarg + 1 < narg) ? arg[iarg + 1] : "";
+  drag_on = strcmp(word, "off") != 0;
+  if (!drag_on) return 2;
+  const SubModelInfo *laws = BEDLOAD::drag_laws();
+  const std::string names = BEDLOAD::model_names(laws, BEDLOAD::kNumDragLaws);
+  law_id = BEDLOAD::find_model(laws, BEDLOAD::kNumDragLaws, word);
+  const bool bare = law_id < 0;    // the numbers of the linear law (or none at all)
+  if (bare) {
+    char *end = nullptr;
+    std::strtod(word, &end);
+    if (*word != '\0' && end == word)
       error->all(FLERR,
-                 "fix bedload/drag: keyword 'flow log' needs datum + ks/30 below the top of the "
-                 "box ({}), got datum {}",
-                 top, log_law.datum);
+                 "fix bedload/drag: unknown drag law '{}' (valid: {}, the numbers CDinf cRe of "
+                 "the linear law, or off)",
+                 word, names);
+    law_id = BEDLOAD::DragLinearId;
   }
+  SubModelInfo info = laws[law_id];
+  const std::string usage = std::string(info.usage) + " (or 'off', or a law: " + names + ")";
+  if (bare) info.usage = usage.c_str();
+  const std::string keyword = bare ? std::string("drag") : std::string("drag ") + word;
+  const int first = bare ? iarg + 1 : iarg + 2;
+  CoeffValues values;
+  int count = 0;
+  const char *citation = nullptr;
+  switch (law_id) {
+#define BEDLOAD_DRAG_LAW(S)                                                  \
+  case BEDLOAD::S##Id:                                                       \
+    count = read_model<BEDLOAD::S>(keyword, info, first, narg, arg, values); \
+    citation = BEDLOAD::S::citation();                                       \
+    break;
+#include "bedload_submodel_list.h"
+#undef BEDLOAD_DRAG_LAW
+  }
+  if (citation && lmp->citeme) lmp->citeme->add(citation);
+  return first - iarg + count;
+}
+
+/* ----------------------------------------------------------------------
+   flow STYLE values; returns the words read
+------------------------------------------------------------------------- */
+
+int FixBedloadDrag::parse_flow(int iarg, int narg, char **arg)
+{
+  const SubModelInfo *profiles = BEDLOAD::flow_profiles();
+  const std::string names = BEDLOAD::model_names(profiles, BEDLOAD::kNumFlowProfiles);
+  if (iarg + 1 >= narg)
+    error->all(FLERR, "fix bedload/drag: keyword 'flow' needs a style: {}", names);
+  flow_id = BEDLOAD::find_model(profiles, BEDLOAD::kNumFlowProfiles, arg[iarg + 1]);
+  if (flow_id < 0)
+    error->all(FLERR, "fix bedload/drag: unknown flow style '{}' (valid: {})", arg[iarg + 1],
+               names);
+  const SubModelInfo &info = profiles[flow_id];
+  int count = 0;
+  switch (flow_id) {
+#define BEDLOAD_FLOW_PROFILE(S)                                                             \
+  case BEDLOAD::S##Id:                                                                      \
+    count = read_model<BEDLOAD::S>(flow_keyword(), info, iarg + 2, narg, arg, flow_values); \
+    flow_uses_axes = BEDLOAD::S::kUsesAxes;                                                 \
+    break;
+#include "bedload_submodel_list.h"
+#undef BEDLOAD_FLOW_PROFILE
+  }
+  // the variable coefficients, in table order: the fix evaluates them for the kernel
+  flow_num_variables = 0;
+  for (int c = 0; c < info.num_coeffs; c++)
+    if (info.coeffs[c].variable && flow_num_variables < BEDLOAD::kMaxFlowVariables)
+      flow_var_coeff[flow_num_variables++] = c;
+  return 2 + count;
+}
+
+// "flow log": the selected profile as messages name it
+std::string FixBedloadDrag::flow_keyword() const
+{
+  return std::string("flow ") + BEDLOAD::flow_profiles()[flow_id].name;
+}
+
+/* ----------------------------------------------------------------------
+   weight off or weight g gx gy gz; returns the words read
+------------------------------------------------------------------------- */
+
+int FixBedloadDrag::parse_weight(int iarg, int narg, char **arg)
+{
+  weight_on = !(iarg + 1 < narg && strcmp(arg[iarg + 1], "off") == 0);
+  if (!weight_on) return 2;
+  CoeffValues values;
+  read_values("weight", kWeight, iarg + 1, narg, arg, values);
+  gravity = values.number[0];
+  weight_dir = Vec3(values.number[1], values.number[2], values.number[3]);
+  const double length = weight_dir.norm();
+  if (length == 0.0)
+    error->all(FLERR,
+               "fix bedload/drag: keyword 'weight' needs a non-zero direction gx gy gz, got "
+               "{} {} {}",
+               arg[iarg + 2], arg[iarg + 3], arg[iarg + 4]);
+  if (!std::isfinite(length))
+    error->all(FLERR,
+               "fix bedload/drag: keyword 'weight' direction gx gy gz must have a finite "
+               "length (it is normalized), got {} {} {}",
+               arg[iarg + 2], arg[iarg + 3], arg[iarg + 4]);
+  if (domain->dimension == 2 && weight_dir[2] != 0.0)
+    error->all(FLERR, "fix bedload/drag: keyword 'weight' direction must have gz = 0 in 2d, got {}",
+               arg[iarg + 4]);
+  weight_dir.normalize();
+  return 5;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixBedloadDrag::parse_axes(int iarg, int narg, char **arg)
+{
+  if (iarg + 2 >= narg)
+    error->all(FLERR,
+               "fix bedload/drag: keyword 'axes' needs 2 value(s): streamwise vertical (x, y or "
+               "z)");
+  axes.streamwise = axis_index(arg[iarg + 1]);
+  axes.vertical = axis_index(arg[iarg + 2]);
+  if (axes.streamwise < 0 || axes.vertical < 0 || axes.streamwise == axes.vertical)
+    error->all(FLERR,
+               "fix bedload/drag: keyword 'axes' needs two different axes among x y z, got {} {}",
+               arg[iarg + 1], arg[iarg + 2]);
+  if (domain->dimension == 2 && (axes.streamwise == 2 || axes.vertical == 2))
+    error->all(FLERR, "fix bedload/drag: keyword 'axes' must use x and y in 2d, got {} {}",
+               arg[iarg + 1], arg[iarg + 2]);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -293,34 +348,38 @@ int FixBedloadDrag::setmask()
 
 void FixBedloadDrag::init()
 {
-  check_time_step();
-  dtv = update->dt;
-  dtf = 0.5 * update->dt;
-  fold_constants();
-  check_constants();
+  reset_dt();
 
   if (utils::strmatch(update->integrate_style, "^respa"))
     error->all(FLERR, "fix bedload/drag does not support run_style respa");
 
-  for (int k = 0; k < 3; k++) {
+  find_flow_variables();
+  check_grains();
+}
+
+/* ----------------------------------------------------------------------
+   the LAMMPS variables of the flow profile's variable coefficients (NULL: none)
+------------------------------------------------------------------------- */
+
+void FixBedloadDrag::find_flow_variables()
+{
+  for (int k = 0; k < flow_num_variables; k++) {
+    const std::string &name = flow_values.variable[flow_var_coeff[k]];
     flow_var_index[k] = -1;
     flow_var_atom[k] = false;
-    if (flow_style != FLOW_VARIABLE || flow_var_name[k].empty()) continue;
-    const int ivar = input->variable->find(flow_var_name[k].c_str());
+    if (name.empty()) continue;
+    const int ivar = input->variable->find(name.c_str());
     if (ivar < 0)
-      error->all(FLERR, "fix bedload/drag: variable '{}' for keyword 'flow variable' not found",
-                 flow_var_name[k]);
+      error->all(FLERR, "fix bedload/drag: variable '{}' for keyword '{}' not found", name,
+                 flow_keyword());
     if (input->variable->atomstyle(ivar))
       flow_var_atom[k] = true;
     else if (!input->variable->equalstyle(ivar))
       error->all(FLERR,
-                 "fix bedload/drag: variable '{}' for keyword 'flow variable' must be equal- or "
-                 "atom-style",
-                 flow_var_name[k]);
+                 "fix bedload/drag: variable '{}' for keyword '{}' must be equal- or atom-style",
+                 name, flow_keyword());
     flow_var_index[k] = ivar;
   }
-
-  check_grains();
 }
 
 /* ----------------------------------------------------------------------
@@ -344,9 +403,9 @@ void FixBedloadDrag::check_grains()
       continue;
     }
     const double diameter = 2.0 * radius[i];
-    const double d3 = diameter * diameter * diameter;
-    const double inertia = rmass[i] + added_mass_per_d3 * d3;
-    const double weight = weight_on ? (rmass[i] - displaced_mass_per_d3 * d3) * gravity : 0.0;
+    const double inertia = BEDLOAD::inertial_mass(rmass[i], diameter, fluid);
+    const double weight = weight_on ? BEDLOAD::submerged_mass(rmass[i], diameter, fluid) * gravity
+                                    : 0.0;
     if (!(std::isfinite(inertia) && std::isfinite(1.0 / inertia) && std::isfinite(weight)))
       bad = std::max(bad, 2);
   }
@@ -374,6 +433,7 @@ void FixBedloadDrag::reset_dt()
   dtf = 0.5 * update->dt;
   fold_constants();
   check_constants();
+  select_loops();
 }
 
 /* ----------------------------------------------------------------------
@@ -391,82 +451,81 @@ void FixBedloadDrag::check_time_step()
 
 void FixBedloadDrag::setup(int /*vflag*/)
 {
-  if (flow_style == FLOW_VARIABLE) evaluate_flow_variables();
-  switch (flow_style) {
-    case FLOW_NONE:
-      store_outputs<FLOW_NONE>();
-      break;
-    case FLOW_UNIFORM:
-      store_outputs<FLOW_UNIFORM>();
-      break;
-    case FLOW_LOG:
-      store_outputs<FLOW_LOG>();
-      break;
-    default:
-      store_outputs<FLOW_VARIABLE>();
-  }
+  if (flow_num_variables > 0) evaluate_flow_variables();
+  (this->*store_outputs_loop)();
 }
 
 /* ---------------------------------------------------------------------- */
 
 void FixBedloadDrag::initial_integrate(int /*vflag*/)
 {
-  if (flow_style == FLOW_VARIABLE) evaluate_flow_variables();
-  dispatch(true);
+  if (flow_num_variables > 0) evaluate_flow_variables();
+  (this->*first_half_loop)();
 }
 
 void FixBedloadDrag::final_integrate()
 {
-  if (flow_style == FLOW_VARIABLE) evaluate_flow_variables();
-  dispatch(false);
+  if (flow_num_variables > 0) evaluate_flow_variables();
+  (this->*second_half_loop)();
 }
 
 /* ----------------------------------------------------------------------
-   select the loop compiled for exactly the effects that are on
+   once per run (init, reset_dt): the loops compiled for exactly the selected flow
+   profile, drag law (or none) and weight (on or off), by the tables of
+   bedload_submodel_list.h; the law folds its constants, which are checked with the
+   profile's values in the box
 ------------------------------------------------------------------------- */
 
-#define BEDLOAD_DRAG_CALL(FLOW, DRAG, WEIGHT) \
-  (first ? first_half<FLOW, DRAG, WEIGHT>() : second_half<FLOW, DRAG, WEIGHT>())
-
-#define BEDLOAD_DRAG_WEIGHT(FLOW)         \
-  if (drag_on && weight_on)               \
-    BEDLOAD_DRAG_CALL(FLOW, true, true);  \
-  else if (drag_on)                       \
-    BEDLOAD_DRAG_CALL(FLOW, true, false); \
-  else if (weight_on)                     \
-    BEDLOAD_DRAG_CALL(FLOW, false, true); \
-  else                                    \
-    BEDLOAD_DRAG_CALL(FLOW, false, false);
-
-void FixBedloadDrag::dispatch(bool first)
+void FixBedloadDrag::select_loops()
 {
-  switch (flow_style) {
-    case FLOW_NONE:
-      BEDLOAD_DRAG_WEIGHT(FLOW_NONE);
-      break;
-    case FLOW_UNIFORM:
-      BEDLOAD_DRAG_WEIGHT(FLOW_UNIFORM);
-      break;
-    case FLOW_LOG:
-      BEDLOAD_DRAG_WEIGHT(FLOW_LOG);
-      break;
-    default:
-      BEDLOAD_DRAG_WEIGHT(FLOW_VARIABLE);
+  switch (flow_id) {
+#define BEDLOAD_FLOW_PROFILE(S) \
+  case BEDLOAD::S##Id:          \
+    select_law<BEDLOAD::S>();   \
+    break;
+#include "bedload_submodel_list.h"
+#undef BEDLOAD_FLOW_PROFILE
   }
 }
 
-#undef BEDLOAD_DRAG_WEIGHT
-#undef BEDLOAD_DRAG_CALL
+template <class Flow> void FixBedloadDrag::select_law()
+{
+  if (!drag_on) return select_loops<Flow, BEDLOAD::DragOff>();
+  switch (law_id) {
+#define BEDLOAD_DRAG_LAW(S)           \
+  case BEDLOAD::S##Id:                \
+    select_loops<Flow, BEDLOAD::S>(); \
+    break;
+#include "bedload_submodel_list.h"
+#undef BEDLOAD_DRAG_LAW
+  }
+}
+
+template <class Flow, class Law> void FixBedloadDrag::select_loops()
+{
+  Law &law = model<Law>();
+  law.fold(rho_fluid, nu_fluid);
+  std::string problem = law.check_folded();
+  if (problem.empty())
+    problem = model<Flow>().check_box(flow_keyword(), domain->boxhi[axes.vertical], axes.vertical);
+  if (!problem.empty()) error->all(FLERR, "fix bedload/drag: {}", problem);
+  first_half_loop = weight_on ? &FixBedloadDrag::first_half<Flow, Law, true>
+                              : &FixBedloadDrag::first_half<Flow, Law, false>;
+  second_half_loop = weight_on ? &FixBedloadDrag::second_half<Flow, Law, true>
+                               : &FixBedloadDrag::second_half<Flow, Law, false>;
+  store_outputs_loop = &FixBedloadDrag::store_outputs<Flow, Law>;
+}
 
 /* ----------------------------------------------------------------------
-   equal-style components once per call, atom-style ones into fluid_state
+   equal-style variables once per call, atom-style ones into fluid_state (column k for
+   variable k)
 ------------------------------------------------------------------------- */
 
 void FixBedloadDrag::evaluate_flow_variables()
 {
   if (atom->nmax > nmax_state) grow_arrays(atom->nmax);
   modify->clearstep_compute();
-  for (int k = 0; k < 3; k++) {
+  for (int k = 0; k < flow_num_variables; k++) {
     if (flow_var_index[k] < 0) {
       flow_var_value[k] = 0.0;
     } else if (flow_var_atom[k]) {
@@ -483,12 +542,12 @@ void FixBedloadDrag::evaluate_flow_variables()
   modify->addstep_compute(update->ntimestep + 1);
 }
 
-// "variable 'U' (Ux) of keyword 'flow variable'": what a message about component k names
+// "variable 'U' (Ux) of keyword 'flow variable'": what a message about variable k names
 std::string FixBedloadDrag::flow_variable_text(int k) const
 {
-  static const char *const component[3] = {"Ux", "Uy", "Uz"};
-  return fmt::format("variable '{}' ({}) of keyword 'flow variable'", flow_var_name[k],
-                     component[k]);
+  const int coeff = flow_var_coeff[k];
+  return fmt::format("variable '{}' ({}) of keyword '{}'", flow_values.variable[coeff],
+                     BEDLOAD::flow_profiles()[flow_id].coeffs[coeff].name, flow_keyword());
 }
 
 // an atom-style component, just evaluated into column k of fluid_state: finite for every
@@ -503,53 +562,48 @@ void FixBedloadDrag::check_atom_flow(int k)
                            fluid_state[i][k], BEDLOAD::any_finite(), false);
 }
 
-/* ---------------------------------------------------------------------- */
+/* ----------------------------------------------------------------------
+   the flow at grain i: the profile's kernel, given the grain's values of the
+   variable coefficients
+------------------------------------------------------------------------- */
 
-template <int FLOW> BEDLOAD_ALWAYS_INLINE Vec3 FixBedloadDrag::flow_velocity(int i) const
+template <class Flow>
+BEDLOAD_ALWAYS_INLINE Vec3 FixBedloadDrag::flow_velocity(const Flow &flow, int i) const
 {
-  Vec3 flow = Vec3::Zero();
-  if (FLOW == FLOW_UNIFORM) {
-    flow = flow_uniform;
-  } else if (FLOW == FLOW_LOG) {
-    flow[streamwise_axis] = BEDLOAD::log_law_velocity(atom->x[i][vertical_axis], log_law);
-  } else if (FLOW == FLOW_VARIABLE) {
-    for (int k = 0; k < 3; k++) flow[k] = flow_var_atom[k] ? fluid_state[i][k] : flow_var_value[k];
-  }
-  return flow;
+  Vec3 variables = Vec3::Zero();
+  for (int k = 0; k < Flow::kNumVariables; k++)
+    variables[k] = flow_var_atom[k] ? fluid_state[i][k] : flow_var_value[k];
+  return flow.velocity(atom->x[i], axes, variables);
 }
 
-// The log law at the start of a step: the second half of the previous step evaluated
-// it at the same position (nothing moves grains between final_integrate and the next
-// initial_integrate in a run), so reuse it when the stored height is exactly this one
-// (one log per grain and step instead of two; any other change of x recomputes it).
-template <int FLOW> BEDLOAD_ALWAYS_INLINE Vec3 FixBedloadDrag::start_flow_velocity(int i) const
+// The flow at the start of a step, for a profile of the height alone (kReuseAtSameHeight,
+// the log law): the second half of the previous step evaluated it at the same position
+// (nothing moves grains between final_integrate and the next initial_integrate in a run),
+// so reuse it when the stored height is exactly this one (one log per grain and step
+// instead of two; any other change of x recomputes it).
+template <class Flow>
+BEDLOAD_ALWAYS_INLINE Vec3 FixBedloadDrag::start_flow_velocity(const Flow &flow, int i) const
 {
-  if (FLOW == FLOW_LOG && flow_height[i] == atom->x[i][vertical_axis]) {
-    Vec3 flow = Vec3::Zero();
-    flow[streamwise_axis] = fluid_state[i][streamwise_axis];
-    return flow;
-  }
-  return flow_velocity<FLOW>(i);
+  if (Flow::kReuseAtSameHeight && flow_height[i] == atom->x[i][axes.vertical])
+    return Vec3(fluid_state[i][0], fluid_state[i][1], fluid_state[i][2]);
+  return flow_velocity(flow, i);
 }
 
 /* ----------------------------------------------------------------------
-   constants of the loops, folded once per run (init, reset_dt): every grain
-   then needs one division (its inertial mass) and no other
+   constants of the loops, folded once per run (init, reset_dt; the drag law folds its
+   own in select_loops): every grain then needs one division (its inertial mass) and no
+   other
 ------------------------------------------------------------------------- */
 
 void FixBedloadDrag::fold_constants()
 {
-  const double sixth_pi = BEDLOAD::kPi / 6.0;
-  added_mass_per_d3 = added_mass_coeff * rho_fluid * sixth_pi;
-  displaced_mass_per_d3 = rho_fluid * sixth_pi;
-  weight_accel = gravity * weight_dir;
-  beta_coeffs = BEDLOAD::drag_beta_coeffs(rho_fluid, nu_fluid, drag_law);
   fluid = BEDLOAD::fluid_inertia(rho_fluid, added_mass_coeff, weight_on ? gravity : 0.0);
+  weight_accel = gravity * weight_dir;
 }
 
 /* ----------------------------------------------------------------------
-   the folded constants and the largest flow speed are finite: each keyword's values
-   are, but their products can overflow (e.g. rho = nu = 1e300)
+   the folded constants are finite: each keyword's values are, but their products can
+   overflow (e.g. rho = nu = 1e300); the drag law's and the flow's follow in select_loops
 ------------------------------------------------------------------------- */
 
 void FixBedloadDrag::check_constants()
@@ -557,26 +611,9 @@ void FixBedloadDrag::check_constants()
   using BEDLOAD::check_value;
   const BEDLOAD::Range range = BEDLOAD::non_negative();
   check_value(lmp, kStyle, "the added mass per d^3, CM rho pi/6 (keywords 'addedmass', 'fluid')",
-              added_mass_per_d3, range);
+              fluid.added_mass_per_d3, range);
   check_value(lmp, kStyle, "the displaced mass per d^3, rho pi/6 (keyword 'fluid')",
-              displaced_mass_per_d3, range);
-  if (drag_on) {
-    check_value(lmp, kStyle,
-                "the drag constant rho (pi/8) CDinf (keywords 'fluid' rho and 'drag' CDinf)",
-                beta_coeffs.per_speed_d2, range);
-    check_value(lmp, kStyle,
-                "the drag constant rho (pi/8) cRe nu (keywords 'fluid' rho nu and 'drag' cRe)",
-                beta_coeffs.constant_d, range);
-  }
-  if (flow_style == FLOW_LOG) {
-    // U grows with height: its largest value in the box is at the top
-    const double top = domain->boxhi[vertical_axis];
-    check_value(lmp, kStyle,
-                fmt::format("the log-law flow speed at the top of the box ({} = {}) of keyword "
-                            "'flow log'",
-                            "xyz"[vertical_axis], top),
-                BEDLOAD::log_law_velocity(top, log_law), range);
-  }
+              fluid.displaced_mass_per_d3, range);
 }
 
 /* ----------------------------------------------------------------------
@@ -590,12 +627,11 @@ BEDLOAD_ALWAYS_INLINE FixBedloadDrag::GrainTerms FixBedloadDrag::grain_terms(int
   GrainTerms grain;
   const double mass = atom->rmass[i];
   grain.diameter = 2.0 * atom->radius[i];
-  const double d3 = grain.diameter * grain.diameter * grain.diameter;
-  grain.inv_inertia = 1.0 / (mass + added_mass_per_d3 * d3);
+  grain.inv_inertia = 1.0 / BEDLOAD::inertial_mass(mass, grain.diameter, fluid);
   const double *force = atom->f[i];
   grain.accel = Vec3(force[0], force[1], force[2]);
   if (WEIGHT) {
-    grain.weight = (mass - displaced_mass_per_d3 * d3) * weight_accel;
+    grain.weight = BEDLOAD::submerged_mass(mass, grain.diameter, fluid) * weight_accel;
     grain.accel += grain.weight;
   } else {
     grain.weight.setZero();
@@ -610,23 +646,23 @@ BEDLOAD_ALWAYS_INLINE FixBedloadDrag::GrainTerms FixBedloadDrag::grain_terms(int
    position after dt and the velocity after dt/2
 ------------------------------------------------------------------------- */
 
-template <int FLOW, bool DRAG, bool WEIGHT> void FixBedloadDrag::first_half()
+template <class Flow, class Law, bool WEIGHT> void FixBedloadDrag::first_half()
 {
   double **x = atom->x;
   double **v = atom->v;
   const int *mask = atom->mask;
   const int nlocal = (igroup == atom->firstgroup) ? atom->nfirst : atom->nlocal;
+  const Flow profile = model<Flow>();
+  const Law law = model<Law>();
 
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
     const GrainTerms grain = grain_terms<WEIGHT>(i);
 
     const Vec3 u0(v[i][0], v[i][1], v[i][2]);
-    const Vec3 flow = start_flow_velocity<FLOW>(i);
+    const Vec3 flow = start_flow_velocity(profile, i);
     double lambda = 0.0;
-    if (DRAG)
-      lambda =
-          BEDLOAD::drag_beta((flow - u0).norm(), grain.diameter, beta_coeffs) * grain.inv_inertia;
+    if (drags<Law>()) lambda = law.beta((flow - u0).norm(), grain.diameter) * grain.inv_inertia;
 
     Vec3 dx, uh;
     BEDLOAD::relaxed_first_half(u0, grain.accel, flow, lambda, dtv, dx, uh);
@@ -643,13 +679,15 @@ template <int FLOW, bool DRAG, bool WEIGHT> void FixBedloadDrag::first_half()
    trapezoidal rule (second order) and the stiff limit relaxes to the terminal state
 ------------------------------------------------------------------------- */
 
-template <int FLOW, bool DRAG, bool WEIGHT> void FixBedloadDrag::second_half()
+template <class Flow, class Law, bool WEIGHT> void FixBedloadDrag::second_half()
 {
   double **x = atom->x;
   double **v = atom->v;
   const int *mask = atom->mask;
   const int nlocal = (igroup == atom->firstgroup) ? atom->nfirst : atom->nlocal;
   if (atom->nmax > nmax_state) grow_arrays(atom->nmax);
+  const Flow profile = model<Flow>();
+  const Law law = model<Law>();
 
   Vec3 drag_sum = Vec3::Zero();
   Vec3 weight_sum = Vec3::Zero();
@@ -661,14 +699,14 @@ template <int FLOW, bool DRAG, bool WEIGHT> void FixBedloadDrag::second_half()
     if (WEIGHT) weight_sum += grain.weight;
 
     const Vec3 uh(v[i][0], v[i][1], v[i][2]);
-    const Vec3 flow = flow_velocity<FLOW>(i);
+    const Vec3 flow = flow_velocity(profile, i);
     Vec3 u1;
     double beta = 0.0;
-    if (DRAG) {
-      beta = BEDLOAD::drag_beta((flow - uh).norm(), diameter, beta_coeffs);
+    if (drags<Law>()) {
+      beta = law.beta((flow - uh).norm(), diameter);
       const Vec3 predicted =
           BEDLOAD::relaxed_velocity(uh, grain.accel, flow, beta * grain.inv_inertia, dtf);
-      beta = BEDLOAD::drag_beta((flow - predicted).norm(), diameter, beta_coeffs);
+      beta = law.beta((flow - predicted).norm(), diameter);
       u1 = BEDLOAD::relaxed_velocity(uh, grain.accel, flow, beta * grain.inv_inertia, dtf);
     } else {
       u1 = uh + dtf * grain.accel;
@@ -676,11 +714,11 @@ template <int FLOW, bool DRAG, bool WEIGHT> void FixBedloadDrag::second_half()
     for (int k = 0; k < 3; k++) v[i][k] = u1[k];
 
     const Vec3 slip = flow - u1;
-    if (DRAG) drag_sum += beta * slip;
+    if (drags<Law>()) drag_sum += beta * slip;
     double *state = fluid_state[i];
     for (int k = 0; k < 3; k++) state[k] = flow[k];
     state[3] = BEDLOAD::particle_reynolds(slip.norm(), diameter, nu_fluid);
-    flow_height[i] = x[i][vertical_axis];
+    flow_height[i] = x[i][axes.vertical];
   }
 
   for (int k = 0; k < 3; k++) {
@@ -694,13 +732,15 @@ template <int FLOW, bool DRAG, bool WEIGHT> void FixBedloadDrag::second_half()
    outputs at the current state (run setup): fluid velocity, Re, forces
 ------------------------------------------------------------------------- */
 
-template <int FLOW> void FixBedloadDrag::store_outputs()
+template <class Flow, class Law> void FixBedloadDrag::store_outputs()
 {
   double **v = atom->v;
   const double *radius = atom->radius;
   const int *mask = atom->mask;
   if (atom->nmax > nmax_state) grow_arrays(atom->nmax);
   for (double &value : force_local) value = 0.0;
+  const Flow profile = model<Flow>();
+  const Law law = model<Law>();
 
   for (int i = 0; i < atom->nlocal; i++) {
     if (!(mask[i] & groupbit)) {
@@ -708,10 +748,10 @@ template <int FLOW> void FixBedloadDrag::store_outputs()
       continue;
     }
     const double diameter = 2.0 * radius[i];
-    const Vec3 flow = flow_velocity<FLOW>(i);
+    const Vec3 flow = flow_velocity(profile, i);
     const Vec3 slip = flow - Vec3(v[i][0], v[i][1], v[i][2]);
-    if (drag_on) {
-      const Vec3 drag = BEDLOAD::drag_force(slip, diameter, rho_fluid, nu_fluid, drag_law);
+    if (drags<Law>()) {
+      const Vec3 drag = law.beta(slip.norm(), diameter) * slip;
       for (int k = 0; k < 3; k++) force_local[k] += drag[k];
     }
     if (weight_on) {
@@ -720,7 +760,7 @@ template <int FLOW> void FixBedloadDrag::store_outputs()
     }
     for (int k = 0; k < 3; k++) fluid_state[i][k] = flow[k];
     fluid_state[i][3] = BEDLOAD::particle_reynolds(slip.norm(), diameter, nu_fluid);
-    flow_height[i] = atom->x[i][vertical_axis];
+    flow_height[i] = atom->x[i][axes.vertical];
   }
   force_reduced = false;
 }
@@ -759,7 +799,8 @@ double FixBedloadDrag::memory_usage()
 }
 
 /* ----------------------------------------------------------------------
-   constants the wall and pair styles need to use the same inertial mass
+   what the wall and pair styles need to use the same inertial mass: the fluid
+   (bedload_interfaces.h), and its constants one by one under their older names
 ------------------------------------------------------------------------- */
 
 void *FixBedloadDrag::extract(const char *name, int &dim)

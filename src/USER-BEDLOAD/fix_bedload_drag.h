@@ -15,7 +15,10 @@ FixStyle(bedload/drag,FixBedloadDrag);
 
 #include "fix.h"
 
+#include "bedload_drag_law.h"
+#include "bedload_flow.h"
 #include "bedload_kernels.h"
+#include "bedload_submodel.h"
 
 #include <string>
 
@@ -23,8 +26,6 @@ namespace LAMMPS_NS {
 
 class FixBedloadDrag : public Fix {
  public:
-  enum FlowStyle { FLOW_NONE, FLOW_UNIFORM, FLOW_LOG, FLOW_VARIABLE };
-
   FixBedloadDrag(class LAMMPS *, int, char **);
   ~FixBedloadDrag() override;
   int setmask() override;
@@ -40,37 +41,58 @@ class FixBedloadDrag : public Fix {
   void *extract(const char *, int &) override;
 
  private:
-  // fluid and drag law
+  // fluid
   double rho_fluid, nu_fluid;    // density (mass/length^3), kinematic viscosity (length^2/time)
-  bool drag_on;
-  BEDLOAD::DragLaw drag_law;
-  double added_mass_coeff;    // C_M (dimensionless)
+  double added_mass_coeff;       // C_M (dimensionless)
 
   // submerged weight: (m - rho V) g along weight_dir
   bool weight_on;
   double gravity;
   BEDLOAD::Vec3 weight_dir;
 
-  // mean flow
-  int flow_style;
-  int streamwise_axis, vertical_axis;
-  BEDLOAD::Vec3 flow_uniform;
-  BEDLOAD::LogLaw log_law;
-  std::string flow_var_name[3];
-  int flow_var_index[3];
-  bool flow_var_atom[3];           // atom-style component (else equal-style or zero)
-  BEDLOAD::Vec3 flow_var_value;    // equal-style components, evaluated once per use
+  // sub-models (bedload_submodel_list.h): one object each, the selected ones (flow_id,
+  // law_id) hold the coefficients given; law_id is kept while the drag is off
+  struct SubModels {
+#define BEDLOAD_SUBMODEL_MEMBER(S)    \
+  BEDLOAD::S S##_;                    \
+  BEDLOAD::S &get(const BEDLOAD::S *) \
+  {                                   \
+    return S##_;                      \
+  }
+#define BEDLOAD_FLOW_PROFILE(S) BEDLOAD_SUBMODEL_MEMBER(S)
+#define BEDLOAD_DRAG_LAW(S) BEDLOAD_SUBMODEL_MEMBER(S)
+#include "bedload_submodel_list.h"
+    BEDLOAD_SUBMODEL_MEMBER(DragOff)
+#undef BEDLOAD_DRAG_LAW
+#undef BEDLOAD_FLOW_PROFILE
+#undef BEDLOAD_SUBMODEL_MEMBER
+  } models;
+  template <class Model> Model &model()
+  {
+    return models.get(static_cast<const Model *>(nullptr));
+  }
+  int flow_id, law_id;
+  bool drag_on;
+  bool flow_uses_axes;    // the selected profile's kUsesAxes
+
+  // mean flow: the axes (keyword 'axes') and the variable coefficients of the profile
+  BEDLOAD::FlowAxes axes;
+  BEDLOAD::CoeffValues flow_values;                  // the coefficients given (variable names)
+  int flow_num_variables;                            // variable coefficients of the profile
+  int flow_var_coeff[BEDLOAD::kMaxFlowVariables];    // coefficient of variable k
+  int flow_var_index[BEDLOAD::kMaxFlowVariables];    // LAMMPS variable, -1: NULL
+  bool flow_var_atom[BEDLOAD::kMaxFlowVariables];    // atom-style (else equal-style or NULL)
+  BEDLOAD::Vec3 flow_var_value;                      // equal-style values, evaluated once per use
 
   double dtv, dtf;
 
-  // folded once per run (fold_constants): C_M rho pi/6 and rho pi/6 (mass/length^3, times
-  // d^3 the added and the displaced mass; the inertial mass m + C_M rho V is the one every
-  // BEDLOAD style accelerates grains with, see doc/fix_bedload_drag.rst), g times the weight direction (length/time^2),
-  // and the drag law's constants
-  double added_mass_per_d3, displaced_mass_per_d3;
+  // folded once per run (fold_constants): the fluid's inertial properties (C_M rho pi/6 and
+  // rho pi/6: times d^3 the added and the displaced mass; the inertial mass m + C_M rho V is
+  // the one every BEDLOAD style accelerates grains with, see doc/fix_bedload_drag.rst; handed
+  // out as "bedload/fluid"), g times the weight direction (length/time^2); the drag law folds
+  // its own constants
+  BEDLOAD::FluidInertia fluid;
   BEDLOAD::Vec3 weight_accel;
-  BEDLOAD::DragBetaCoeffs beta_coeffs;
-  BEDLOAD::FluidInertia fluid;    // for the other styles (extract "bedload/fluid")
 
   // per-atom output: fluid velocity at the grain centre (3) and particle Reynolds number
   double **fluid_state;    // per grain: flow velocity (3) and Re (the per-atom output)
@@ -81,6 +103,11 @@ class FixBedloadDrag : public Fix {
   double force_local[6], force_total[6];
   bool force_reduced;
 
+  // the loops compiled for the selected flow profile, drag law and weight (select_loops)
+  void (FixBedloadDrag::*first_half_loop)();
+  void (FixBedloadDrag::*second_half_loop)();
+  void (FixBedloadDrag::*store_outputs_loop)();
+
   struct GrainTerms {
     double diameter;         // length
     double inv_inertia;      // 1 / (m + C_M rho V), 1/mass
@@ -89,20 +116,33 @@ class FixBedloadDrag : public Fix {
   };
 
   void parse_args(int narg, char **arg);
+  int read_values(const std::string &keyword, const BEDLOAD::SubModelInfo &info, int first,
+                  int narg, char **arg, BEDLOAD::CoeffValues &values);
+  template <class Model>
+  int read_model(const std::string &keyword, const BEDLOAD::SubModelInfo &info, int first, int narg,
+                 char **arg, BEDLOAD::CoeffValues &values);
+  int parse_drag(int iarg, int narg, char **arg);
+  int parse_flow(int iarg, int narg, char **arg);
+  int parse_weight(int iarg, int narg, char **arg);
+  void parse_axes(int iarg, int narg, char **arg);
+  std::string flow_keyword() const;
   void fold_constants();
   void check_constants();
   void check_time_step();
+  void select_loops();
+  template <class Flow> void select_law();
+  template <class Flow, class Law> void select_loops();
   template <bool WEIGHT> GrainTerms grain_terms(int i) const;
   void check_grains();
+  void find_flow_variables();
   void evaluate_flow_variables();
   void check_atom_flow(int k);
   std::string flow_variable_text(int k) const;
-  template <int FLOW> BEDLOAD::Vec3 flow_velocity(int i) const;
-  template <int FLOW> BEDLOAD::Vec3 start_flow_velocity(int i) const;
-  template <int FLOW, bool DRAG, bool WEIGHT> void first_half();
-  template <int FLOW, bool DRAG, bool WEIGHT> void second_half();
-  template <int FLOW> void store_outputs();
-  void dispatch(bool first);
+  template <class Flow> BEDLOAD::Vec3 flow_velocity(const Flow &flow, int i) const;
+  template <class Flow> BEDLOAD::Vec3 start_flow_velocity(const Flow &flow, int i) const;
+  template <class Flow, class Law, bool WEIGHT> void first_half();
+  template <class Flow, class Law, bool WEIGHT> void second_half();
+  template <class Flow, class Law> void store_outputs();
 };
 
 }    // namespace LAMMPS_NS
