@@ -47,6 +47,7 @@ SCENES = {
                                                     solve="no", rest=0)),
 }
 SKIP_SUFFIXES = (".log", ".json", ".md")
+SKIP_PREFIXES = (".plugin.",)    # the plugin runner's wrapper names the plugin's path
 FINAL = ("write_dump all custom final.dump id type x y z vx vy vz omegax omegay omegaz "
          "modify sort id format float %.17g\n")
 
@@ -69,7 +70,8 @@ def run_scene(which, name, nprocs):
         runner.run(which, wrapper, nprocs=nprocs, variables=variables,
                    extra_args=("-log", "none", "-screen", "none"), timeout=1800)
         return {p.name: digest(p) for p in sorted(work.iterdir())
-                if p.is_file() and p.name not in before and not p.name.endswith(SKIP_SUFFIXES)}
+                if p.is_file() and p.name not in before and not p.name.endswith(SKIP_SUFFIXES)
+                and not p.name.startswith(SKIP_PREFIXES)}
 
 
 def fingerprints(which, names, ranks):

@@ -29,19 +29,23 @@ constexpr const char *kColliderInterface = "bedload/collider";
 // The bed as a constraint on grains another style moves (atom indices i of local grains).
 class BedConstraint {
  public:
-  virtual ~BedConstraint() = default;
   // a grain pushed into the bed is put back on its surface, without velocity into it;
   // true if it was moved or slowed
   virtual bool keep_off_bed(int i) = 0;
   // a grain resting on the bed loses its velocity into the bed, without being moved (a
   // flying grain's is an impact, for the bed's own step); true if it changed
   virtual bool hold_on_bed(int i) = 0;
+
+ protected:
+  // not deleted through the interface (the style that offers it owns itself); non-virtual,
+  // so that a style's destructor keeps the exception specification of LAMMPS's Fix (noexcept
+  // (false) since 2023)
+  ~BedConstraint() = default;
 };
 
 // What a collision style reports of the collisions it resolves.
 class CollisionObserver {
  public:
-  virtual ~CollisionObserver() = default;
   // a collision of local grain i
   virtual void count(int i) = 0;
   // once per binary collision (on the rank of the lower atom ID): grains a and b collide at
@@ -51,6 +55,9 @@ class CollisionObserver {
   // a collision resolved together with others (a cluster of the contact solve): only its
   // contact point
   virtual void record_point(const Vec3 &point) = 0;
+
+ protected:
+  ~CollisionObserver() = default;    // as BedConstraint's
 };
 
 }    // namespace BEDLOAD
