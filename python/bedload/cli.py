@@ -33,6 +33,7 @@ def _locations():
 
 def parser():
     from . import model, pipeline
+    from .layout import DEFAULT_OUT, JobLayout
     top = argparse.ArgumentParser(
         prog="bedload", description="BEDLOAD: Lagrangian bed-load sediment transport for "
         "LAMMPS. The main job runs the five Table 1 cases (or flume case files) and writes "
@@ -45,9 +46,10 @@ def parser():
         "run", parents=[locations], help="the main job: Table 1 runs, single and multi, to "
         "convergence, then the report", description=pipeline.__doc__.split("\n\n")[0]))
     report = commands.add_parser("report", parents=[locations],
-                                 help="write OUT/report.md again from a finished main job")
-    report.add_argument("--out", default="results",
-                        help="the main job's output folder (default results)")
+                                 help=f"write OUT/{JobLayout.report.name} again from a finished "
+                                      f"main job")
+    report.add_argument("--out", default=DEFAULT_OUT,
+                        help=f"the main job's output folder (default {DEFAULT_OUT})")
     case = commands.add_parser(
         "case", parents=[locations], help="print a case file with every field (checked): "
         "FILE's case, or Table 1 run R", description="Print a flume case as a TOML case file "
@@ -68,18 +70,47 @@ def _apply_locations(args):
             os.environ[setting] = os.path.abspath(value)
 
 
+def main_job(settings, out, write_report=True):
+    """Both stages of the job's cases (bedload.pipeline), then the CSV and JSON files of the
+    results and the report (bedload.report): what `bedload run` does."""
+    import time
+    from . import pipeline, report, runner
+    from .job import job_cases
+    from .layout import JobLayout
+    from .paths import PathError
+    try:
+        runner.require(settings.runner)
+    except PathError as error:
+        sys.exit(f"{error} (runner {settings.runner})")
+    t0 = time.time()
+    results = pipeline.run_all(settings, out)
+    print(f"BEDLOAD main job: {2 * len(job_cases(settings))} stages in "
+          f"{pipeline.format_seconds(time.time() - t0)} (m:ss) with "
+          f"{settings.jobs or os.cpu_count()} jobs at a time")
+    if write_report:
+        path = report.write_report(out, settings, results)
+        print(f"BEDLOAD report: {path}")
+    else:
+        report.write_results(out, settings, results)
+    where = JobLayout(out)
+    print(f"BEDLOAD results: {where.results_csv}, {where.results_json}")
+    report.print_table(results, settings)
+    return results
+
+
 def _run(args):
     from . import pipeline
-    pipeline.main_job(pipeline.settings_of(args), args.out, write_report=not args.no_report)
+    main_job(pipeline.settings_of(args), args.out, write_report=not args.no_report)
     return 0
 
 
 def _report(args):
-    from . import pipeline, report
-    settings = pipeline.read_settings(args.out)
+    from . import report
+    from .job import read_settings
+    settings = read_settings(args.out)
     path = report.write_report(args.out, settings)
     print(f"BEDLOAD report: {path}")
-    report.print_table(pipeline.read_results(args.out, settings), settings)
+    report.print_table(report.read_results(args.out, settings), settings)
     return 0
 
 

@@ -1,7 +1,7 @@
 """Reading LAMMPS text dump files (``dump custom``, plain or gzip-compressed).
 
     from bedload.dump import DumpFile
-    dump = DumpFile("grains.dump.gz")
+    dump = DumpFile(path)              # e.g. a main job stage's dump (bedload.layout)
     len(dump), dump.timesteps          # frames, found by a lazy scan of the headers
     frame = dump[-1]                   # parsed on demand, rows sorted by atom id
     frame["x"], frame.box, frame.natoms

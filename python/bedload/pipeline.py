@@ -14,12 +14,11 @@ that N = n L W (W = d) is closest to the target grain count; stage 2 (multi: all
 mechanisms) starts from N grains placed by p(y) with velocities from u_p(y), v_p(y).
 Both stages accumulate statistics in blocks and stop when fix bedload/converge finds
 p(y) and u_p(y) unchanged between blocks. Jobs run side by side, one per core; a
-progress display shows each one. The report (report.md, results.csv, results.json,
-figures/) follows.
+progress display shows each one. The report follows (bedload.report; the files of a job
+and of its stages: bedload.layout).
 """
 
 import argparse
-import ast
 import gzip
 import shutil
 import math
@@ -29,125 +28,17 @@ import sys
 import threading
 import time
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import asdict, dataclass, fields, replace
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 
-from . import cases, model, paths, runner, stats
+from . import cases, datafile, layout, model, paths, runner, stats
+from .bed import BedPlane, BedRow
+from .job import QUICK, Settings, job_cases, write_settings
+from .layout import DEFAULT_OUT, SCRIPT_FILES, JobLayout, RunLayout, stage_dir
 
 SAMPLE_EVERY = 10    # steps between samples of fix ave/chunk (in.bedload)
-
-
-@dataclass(frozen=True)
-class Settings:
-    runs: tuple = model.RUNS      # Table 1 runs
-    cases: tuple = ()             # other flume cases (bedload.model.Case), after the runs
-    single_grains: int = 2000     # stage 1: non-interacting grains
-    single_length: int = 400      # stage 1: periodic length (grain diameters)
-    grains: int = 5000            # stage 2: target grain count N (the MPM rate sets L)
-    block: float = 1.0            # block length (simulated s)
-    blocks: int = 60              # most blocks per stage
-    spinup: float = 1.0           # simulated s before statistics start
-    tolerance: float = 0.001      # fix bedload/converge: L1 change of p(y), relative of u_p(y)
-    dt_factor: float = 1.0        # time step / Eq. 7 step
-    dump_time: float = 0.1        # s between frames of the full dump (--dump-interval)
-    trace_time: float = 2.0       # s of every-step trace of the first grains
-    traced: int = 40
-    seed: int = 20241             # stage 1 seed + R, stage 2 seed + 100 R (R: Table 1 run or 0)
-    jobs: int = 0                 # simultaneous LAMMPS jobs (0: one per core)
-    runner: str = "lmp_bedload"
-
-
-QUICK = Settings(single_grains=60, single_length=100, grains=120, block=0.5, blocks=4,
-                 spinup=0.5, tolerance=0.02, dump_time=0.05, trace_time=1.0, traced=12)
-
-
-def job_cases(settings):
-    """The cases a job runs: its Table 1 runs, then its other cases; names are unique."""
-    found = tuple(model.case(run) for run in settings.runs) + tuple(settings.cases)
-    seen = set()
-    for case in found:
-        if case.name in seen:
-            raise model.CaseError(f"two cases of the job are named {case.name!r} "
-                                  f"(each gets the folder OUT/{case.name}); rename one")
-        seen.add(case.name)
-    return found
-
-
-def case_name(case):
-    """The folder name of a case: a Case's name, a Table 1 run number's run<R>, or a name."""
-    if isinstance(case, model.Case):
-        return case.name
-    if isinstance(case, (int, np.integer)) and not isinstance(case, bool):
-        return f"run{int(case)}"
-    return str(case)
-
-
-def stage_dir(out, case, mode):
-    """OUT/NAME/MODE: the folder of one stage (case: a Case, a Table 1 run or a name)."""
-    return Path(out) / case_name(case) / mode
-
-
-def write_settings(out, settings):
-    """out/settings.txt: one `name value` line per field of `settings` (the cases by name),
-    and every case of the job as out/NAME/case.toml."""
-    out = Path(out)
-    lines = []
-    for key, value in asdict(settings).items():
-        if key == "cases":
-            value = tuple(case.name for case in settings.cases)
-        lines.append(f"{key} {value}")
-    path = out / "settings.txt"
-    path.write_text("\n".join(lines) + "\n")
-    for case in job_cases(settings):
-        (out / case.name).mkdir(parents=True, exist_ok=True)
-        cases.write_case(case, out / case.name / "case.toml")
-    return path
-
-
-def read_settings(out):
-    """The Settings that write_settings wrote to out/settings.txt (cases from their
-    out/NAME/case.toml)."""
-    path = Path(out) / "settings.txt"
-    if not path.is_file():
-        raise paths.PathError(f"bedload: {path} not found: no main job ran there "
-                              f"(bedload run --out {out})")
-    kinds = {f.name: f.type for f in fields(Settings)}
-    values = {}
-    for line in path.read_text().splitlines():
-        key, _, text = line.partition(" ")
-        if key == "cases":
-            values[key] = tuple(cases.read_case(Path(out) / name / "case.toml")
-                                for name in ast.literal_eval(text))
-        elif key in kinds:
-            kind = kinds[key]
-            values[key] = (tuple(ast.literal_eval(text)) if kind is tuple else
-                           text if kind is str else kind(text))
-    return Settings(**values)
-
-
-def stage_summary(directory):
-    """summary.txt of a finished stage, with the job's wall_seconds when recorded."""
-    directory = Path(directory)
-    summary = stats.read_summary(directory / "summary.txt")
-    wall_seconds = directory / "wall_seconds.txt"
-    if wall_seconds.exists():
-        summary["wall_seconds"] = float(wall_seconds.read_text())
-    return summary
-
-
-def read_results(out, job):
-    """{name: {mode: summary}} of the stages finished in `out`, as run_all returns them;
-    `job`: Settings (its cases) or Cases, Table 1 runs or names."""
-    job = job_cases(job) if isinstance(job, Settings) else job
-    results = {}
-    for case in job:
-        folders = {mode: stage_dir(out, case, mode) for mode in ("single", "multi")}
-        results[case_name(case)] = {mode: stage_summary(folder)
-                                    for mode, folder in folders.items()
-                                    if (folder / "summary.txt").exists()}
-    return results
 
 
 def steps_of(case, settings):
@@ -160,20 +51,18 @@ def steps_of(case, settings):
 
 # -- stage 2 start: grains placed by p(y) -----------------------------------------------------
 
-def place_grains(profile, case, grains, length, seed, bed_origin=None, bed_heights=None):
+def place_grains(profile, case, grains, length, seed, bed=None):
     """(x, y, u, v) of `grains` grains: heights drawn from p(y), x uniform over the periodic
     length, no grain overlapping another or the bed; velocities the single stage's mean
-    u_p(y), v_p(y) in the grain's bin. The bed is the case's: bed grains of diameter d at
-    x = origin + k d (origin d/2 unless given), y = bed_heights[k] (0 for the regular bed;
-    a random bed's from bed_heights_of), or the plane y = 0 (flat)."""
+    u_p(y), v_p(y) in the grain's bin. The bed (bedload.bed) is the case's, as bed_of gives
+    it; by default the regular bed or the flat one of the case's style (a random bed's
+    heights come from bed_of)."""
     rng = np.random.default_rng(seed)
     d = case.d
-    origin = d / 2 if bed_origin is None else bed_origin
-    flat = case.bed == "flat"
-    if bed_heights is None and case.bed == "random":
-        raise ValueError("a random bed needs its bed grain heights (bed_heights_of)")
-    heights = (np.zeros(max(1, int(round(length / d)))) if bed_heights is None else
-               np.asarray(bed_heights, dtype=float))
+    if bed is None:
+        if case.bed == "random":
+            raise ValueError("a random bed needs its bed grain heights (bed_of)")
+        bed = BedPlane() if case.bed == "flat" else BedRow.regular(length, d)
     edges = profile.edges
     weights = profile.pdf * np.diff(edges)
     if weights.sum() <= 0:
@@ -184,15 +73,8 @@ def place_grains(profile, case, grains, length, seed, bed_origin=None, bed_heigh
     placed = []
 
     def free(x, y):
-        if flat:
-            if y < d / 2:    # a grain of radius d/2 on the plane y = 0
-                return False
-        else:
-            # the three nearest bed grains, at x = origin + k d on y = heights[k] (periodic)
-            k = round((x - origin) / d)
-            for kk in (k - 1, k, k + 1):
-                if (x - origin - kk * d) ** 2 + (y - heights[kk % heights.size]) ** 2 < d * d:
-                    return False
+        if bed.overlaps(x, y, d / 2):
+            return False
         cx, cy = int(x // d) % ncell, int(y // d)
         for i in (cx - 1, cx, cx + 1):
             for j in (cy - 1, cy, cy + 1):
@@ -217,7 +99,7 @@ def place_grains(profile, case, grains, length, seed, bed_origin=None, bed_heigh
     return np.array(placed)
 
 
-BED_SCRIPT = """# the bed of stage 2 (bedload.pipeline.bed_heights_of): fix bedload/wall writes it
+BED_SCRIPT = """# the bed of stage 2 (bedload.pipeline.bed_of): fix bedload/wall writes it
 units cgs
 dimension 2
 boundary p f p
@@ -230,36 +112,31 @@ run 0
 """
 
 
-def bed_heights_of(case, length, directory, runner_name="lmp_bedload"):
-    """Heights of the bed grain centres (cm) of the case's bed over the periodic length
-    `length`, as fix bedload/wall builds it in the stage's box: zeros for the regular bed,
-    None for the flat one; a random bed's from the fix itself (a run of 0 steps writing its
-    bedfile), so that Python does not repeat its random numbers."""
+def bed_of(case, length, directory, runner_name="lmp_bedload"):
+    """The case's bed (bedload.bed) over the periodic length `length`, as fix bedload/wall
+    builds it in the stage's box: the flat one, the regular row, or a random row whose
+    heights come from the fix itself (a run of 0 steps in `directory` writing its bedfile),
+    so that Python does not repeat its random numbers."""
     if case.bed == "flat":
-        return None
+        return BedPlane()
     if case.bed == "regular":
-        return np.zeros(int(round(length / case.d)))
-    directory = Path(directory).resolve()
-    script = directory / "in.bed"
-    bedfile = directory / "bed.txt"
-    script.write_text(BED_SCRIPT.format(
+        return BedRow.regular(length, case.d)
+    where = RunLayout(Path(directory).resolve())
+    where.bed_script.write_text(BED_SCRIPT.format(
         length=length, low=-case.d, h=case.h, zlo=-case.d / 2, zhi=case.d / 2, d=case.d,
-        bed=f"random {case.bed_seed}", e=case.e, f=case.f, bedfile=bedfile))
-    runner.run(runner_name, script)
-    return np.loadtxt(bedfile, comments="#", ndmin=2)[:, 2]
+        bed=f"random {case.bed_seed}", e=case.e, f=case.f, bedfile=where.bed_file))
+    runner.run(runner_name, where.bed_script)
+    return BedRow(case.d, np.loadtxt(where.bed_file, comments="#", ndmin=2)[:, 2])
 
 
 def write_data(path, case, placed, length, title):
+    """The data file of a stage 2 start: grains (x, y, u, v) of the case's diameter and
+    density in its box (0 to `length`, the bed's depth d below y = 0 to the lid h)."""
+    placed = np.asarray(placed, dtype=float).reshape(-1, 4)
     d = case.d
-    sigma = case.s * case.rho
-    lines = [f"LAMMPS data file: {title}", "", f"{len(placed)} atoms", "1 atom types", "",
-             f"0 {length!r} xlo xhi", f"{-d!r} {case.h!r} ylo yhi", f"{-d / 2!r} {d / 2!r} zlo zhi",
-             "", "Atoms # sphere", ""]
-    lines += [f"{k + 1} 1 {d!r} {sigma!r} {x!r} {y!r} 0.0" for k, (x, y, _, _) in
-              enumerate(placed)]
-    lines += ["", "Velocities", ""]
-    lines += [f"{k + 1} {u!r} {v!r} 0.0 0.0 0.0 0.0" for k, (_, _, u, v) in enumerate(placed)]
-    Path(path).write_text("\n".join(lines) + "\n")
+    box = ((0, length), (-d, case.h), (-d / 2, d / 2))
+    datafile.write_spheres(path, f"LAMMPS data file: {title}", box, placed[:, :2], d,
+                           case.s * case.rho, velocities=placed[:, 2:])
 
 
 # -- running jobs with a progress display -----------------------------------------------------
@@ -270,6 +147,7 @@ class Job:
     def __init__(self, case, mode, directory, variables, total_steps, block_steps,
                  spinup_steps):
         self.case, self.mode, self.directory = case, mode, Path(directory)
+        self.files = RunLayout(self.directory)
         self.variables = variables
         self.total_steps, self.block_steps, self.spinup_steps = (total_steps, block_steps,
                                                                  spinup_steps)
@@ -288,7 +166,7 @@ class Job:
 
         Not lammps.formats.LogFile: it reads the whole log and keeps a run's thermo rows only
         once the run has ended ("Loop time"), so it cannot follow a run in progress."""
-        log = self.directory / "log.lammps"
+        log = self.files.log
         try:
             with open(log, "rb") as stream:
                 stream.seek(max(0, log.stat().st_size - 4000))
@@ -451,11 +329,12 @@ class Progress:
 
 
 def compress(path):
-    """Replace an event file by its gzip-compressed copy (path + .gz); the readers take both."""
+    """Replace an event file by its gzip-compressed copy (bedload.layout.gz); the readers
+    take both."""
     path = Path(path)
     if not path.exists():
         return None
-    target = path.with_name(path.name + ".gz")
+    target = layout.gz(path)
     with open(path, "rb") as source, gzip.open(target, "wb", compresslevel=1) as sink:
         shutil.copyfileobj(source, sink, 1 << 20)
     path.unlink()
@@ -465,9 +344,9 @@ def compress(path):
 def run_job(job, settings, progress):
     job.directory.mkdir(parents=True, exist_ok=True)
     script = paths.main_script()
+    files = job.files
     args = runner.command(settings.runner, script, variables=job.variables,
-                          extra_args=("-log", str(job.directory / "log.lammps"), "-screen",
-                                      "none"))
+                          extra_args=("-log", str(files.log), "-screen", "none"))
     job.started = time.time()
     progress.add(job)
     proc = subprocess.run(args, cwd=script.parent, env=runner.mpi_environment(),
@@ -475,14 +354,13 @@ def run_job(job, settings, progress):
     job.finished = time.time()
     if proc.returncode != 0:
         progress.finish(job, f"{job.name}: FAILED ({proc.returncode})")
-        log = job.directory / "log.lammps"
-        tail = log.read_text()[-3000:] if log.exists() else proc.stdout[-3000:]
+        tail = files.log.read_text()[-3000:] if files.log.exists() else proc.stdout[-3000:]
         raise RuntimeError(f"{job.name} failed: {' '.join(args)}\n{tail}\n{proc.stderr[-2000:]}")
-    for name in ("wall.events", "collisions.events"):
-        compress(job.directory / name)
-    summary = stats.read_summary(job.directory / "summary.txt")
+    for path in files.compressed():
+        compress(path)
+    summary = stats.read_summary(files.summary)
     summary["wall_seconds"] = job.finished - job.started
-    (job.directory / "wall_seconds.txt").write_text(f"{summary['wall_seconds']:.3f}\n")
+    files.wall_seconds.write_text(f"{summary['wall_seconds']:.3f}\n")
     progress.finish(job, f"{job.name}: {int(summary['grains'])} grains, "
                          f"{summary['stats_time']:.1f} s simulated in {int(summary['blocks'])} "
                          f"blocks, converged {'yes' if summary['converged'] else 'no'}, "
@@ -492,14 +370,14 @@ def run_job(job, settings, progress):
 
 def common_variables(case, settings, directory):
     """The -var values of in.bedload for a stage of `case`: the case's (Case.variables),
-    then the job's settings."""
+    the job's settings, and where the stage's files go (bedload.layout: folder and names)."""
     variables = case.variables()
     variables.update({
         "dt_factor": settings.dt_factor, "block": settings.block, "blocks": settings.blocks,
         "spinup": settings.spinup, "tolerance": settings.tolerance,
-        "out": str(Path(directory).resolve()), "traced": settings.traced,
-        "trace_time": settings.trace_time, "dump_time": settings.dump_time,
-        "seed": settings.seed + case.seed_offset})
+        "traced": settings.traced, "trace_time": settings.trace_time,
+        "dump_time": settings.dump_time, "seed": settings.seed + case.seed_offset})
+    variables.update(RunLayout(directory).variables())
     return variables
 
 
@@ -518,20 +396,19 @@ def single_stage(case, settings, out, progress):
 
 
 def multi_stage(case, settings, out, progress, single_summary):
-    single_dir = stage_dir(out, case, "single")
-    directory = stage_dir(out, case, "multi")
-    directory.mkdir(parents=True, exist_ok=True)
+    single = RunLayout(stage_dir(out, case, "single"))
+    multi = RunLayout(stage_dir(out, case, "multi"))
+    multi.folder.mkdir(parents=True, exist_ok=True)
     u_mean = single_summary["u_mean"]
     grains, length = model.control_volume(case, u_mean, settings.grains)
-    profile = stats.online_profile(single_dir / "profile.txt")
-    bed = bed_heights_of(case, length, directory, settings.runner)
+    profile = stats.online_profile(single.profile)
+    bed = bed_of(case, length, multi.folder, settings.runner)
     placed = place_grains(profile, case, grains, length, settings.seed + 100 * case.seed_offset,
-                          bed_heights=bed)
-    data = directory / "init.data"
-    write_data(data, case, placed, length,
+                          bed=bed)
+    write_data(multi.init, case, placed, length,
                f"BEDLOAD {case.label} stage 2: {grains} grains placed by the single stage's "
                f"p(y) (u_p = {u_mean:.3f} cm/s)")
-    job = make_job(case, "multi", settings, out, {"init": str(data.resolve())})
+    job = make_job(case, "multi", settings, out, {"init": str(multi.init.resolve())})
     return run_job(job, settings, progress)
 
 
@@ -597,8 +474,9 @@ def add_arguments(parser):
                              f"places them with SEED + 100 R (R: the Table 1 run, 0 for other "
                              f"cases; default {Settings.seed})")
     parser.add_argument("--dump-interval", type=_bounded(float, 0, closed=False),
-                        metavar="T", help="simulated s between frames of grains.dump.gz "
-                                          f"(default {Settings.dump_time})")
+                        metavar="T", help=f"simulated s between frames of "
+                                          f"{SCRIPT_FILES['dump']} (default "
+                                          f"{Settings.dump_time})")
     parser.add_argument("--tolerance", type=_bounded(float, 0, closed=False),
                         help="convergence tolerance")
     parser.add_argument("--dt-factor", type=_bounded(float, 0, closed=False),
@@ -606,10 +484,11 @@ def add_arguments(parser):
     parser.add_argument("--jobs", type=_bounded(int, 0),
                         help="simultaneous jobs (default: one per core)")
     parser.add_argument("--runner", choices=runner.RUNNERS, help="how LAMMPS is run")
-    parser.add_argument("--out", default="results", help="output folder (default results)")
+    parser.add_argument("--out", default=DEFAULT_OUT,
+                        help=f"output folder (default {DEFAULT_OUT})")
     parser.add_argument("--no-report", action="store_true",
-                        help="skip report and figures (results.csv and results.json are "
-                             "written all the same)")
+                        help=f"skip report and figures ({JobLayout.results_csv.name} and "
+                             f"{JobLayout.results_json.name} are written all the same)")
     return parser
 
 
@@ -628,36 +507,3 @@ def settings_of(args):
     settings = replace(settings, **{k: v for k, v in changes.items() if v is not None})
     job_cases(settings)    # names unique
     return settings
-
-
-def main_job(settings, out, write_report=True):
-    """Both stages of the job's cases, then results.csv/json and the report: what
-    `bedload run` does."""
-    try:
-        runner.require(settings.runner)
-    except paths.PathError as error:
-        sys.exit(f"{error} (runner {settings.runner})")
-    from . import report
-    t0 = time.time()
-    results = run_all(settings, out)
-    print(f"BEDLOAD main job: {2 * len(job_cases(settings))} stages in "
-          f"{format_seconds(time.time() - t0)} (m:ss) with {settings.jobs or os.cpu_count()} "
-          f"jobs at a time")
-    if write_report:
-        path = report.write_report(out, settings, results)
-        print(f"BEDLOAD report: {path}")
-    else:
-        report.write_results(out, settings, results)
-    print(f"BEDLOAD results: {Path(out) / 'results.csv'}, {Path(out) / 'results.json'}")
-    report.print_table(results, settings)
-    return results
-
-
-def main(argv=None):
-    """python3 -m bedload.pipeline [options]: the same as bedload run [options]."""
-    from .cli import main as cli_main
-    return cli_main(["run", *(sys.argv[1:] if argv is None else argv)])
-
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -8,7 +8,8 @@ single and multi stages of that case side by side (same axes, two lines). Inputs
 from matplotlib.figure import Figure
 import numpy as np
 
-MODES = ("single", "multi")
+from .layout import MODES
+
 STYLE = {"single": dict(color="tab:blue", lw=1.4), "multi": dict(color="tab:red", lw=1.4)}
 
 

@@ -1,11 +1,11 @@
 """The main job's report: one Markdown page with every figure and a table of per-case
-figures, and the same figures per case and mode as results.csv and results.json, from the
-files the two stages wrote (bedload.pipeline).
+figures, and the same figures per case and mode as a CSV and a JSON file, from the files the
+two stages wrote (bedload.pipeline; where each file lies: bedload.layout).
 
     from bedload import report
-    report.write_report("results", settings)   # results/report.md, results.csv/.json, figures/
+    report.write_report("results", settings)   # the page, its figures, the CSV and JSON files
     st = report.collect("results", 3)           # RunStatistics of Table 1 run 3
-    st = report.collect("results", "flume")     # of the case results/flume (its case.toml)
+    st = report.collect("results", "flume")     # of the case results/flume (its case file)
 """
 
 import csv
@@ -20,7 +20,8 @@ from pathlib import Path
 import numpy as np
 
 from . import __version__, cases, model, paths, plots, stats
-from .pipeline import job_cases, read_results, stage_dir, stage_summary
+from .job import Settings, job_cases
+from .layout import MODES, JobLayout, RunLayout, case_name, gz
 
 HOP_SCALE = {"hop_length": lambda st: st.case.d, "hop_height": lambda st: st.case.d}
 
@@ -74,21 +75,44 @@ class RunStatistics:
         return self.case.run
 
 
+def stage_summary(directory):
+    """The summary of a finished stage, with the job's wall_seconds when recorded."""
+    files = RunLayout(directory)
+    summary = stats.read_summary(files.summary)
+    if files.wall_seconds.exists():
+        summary["wall_seconds"] = float(files.wall_seconds.read_text())
+    return summary
+
+
+def read_results(out, job):
+    """{name: {mode: summary}} of the stages finished in `out`, as bedload.pipeline.run_all
+    returns them; `job`: Settings (its cases) or Cases, Table 1 runs or names."""
+    job = job_cases(job) if isinstance(job, Settings) else job
+    where = JobLayout(out)
+    results = {}
+    for case in job:
+        stages = {mode: where.stage(case, mode) for mode in MODES}
+        results[case_name(case)] = {mode: stage_summary(files.folder)
+                                    for mode, files in stages.items()
+                                    if files.summary.exists()}
+    return results
+
+
 def collect_mode(directory):
-    directory = Path(directory)
-    summary = stage_summary(directory)
-    profile = stats.online_profile(directory / "profile.txt")
-    profile_offline = stats.offline_profile(directory / "grains.dump.gz", profile.edges,
+    files = RunLayout(directory)
+    summary = stage_summary(files.folder)
+    profile = stats.online_profile(files.profile)
+    profile_offline = stats.offline_profile(files.dump, profile.edges,
                                             first_step=profile.first_sample_step)
-    wall_online = stats.online_wall_pdfs(directory / "wall_hist.txt")
-    wall_offline, samples = stats.offline_wall_pdfs(directory / "wall.events.gz", wall_online)
-    trace = stats.trajectories(directory / "trace.dump")
+    wall_online = stats.online_wall_pdfs(files.wall_hist)
+    wall_offline, samples = stats.offline_wall_pdfs(gz(files.wall_events), wall_online)
+    trace = stats.trajectories(files.trace)
     data = ModeStatistics(summary, profile, profile_offline, wall_online, wall_offline, samples,
-                          stats.read_converge(directory / "converge.txt"), trace)
-    if (directory / "collisions_hist.txt").exists():
-        data.collision_online = stats.online_collision_pdf(directory / "collisions_hist.txt")
+                          stats.read_converge(files.converge), trace)
+    if files.collision_hist.exists():
+        data.collision_online = stats.online_collision_pdf(files.collision_hist)
         data.collision_offline, data.collisions = stats.offline_collision_pdf(
-            directory / "collisions.events.gz", data.collision_online)
+            gz(files.collision_events), data.collision_online)
         if trace:
             steps = np.concatenate([t[:, 0] for t in trace.values()])
             found = stats.collision_in_trace(data.collisions, steps, set(trace))
@@ -100,27 +124,27 @@ def collect_mode(directory):
 
 def case_of(out, case):
     """The Case of `case`: a Case, a Table 1 run number, or the name of a case folder of
-    `out` (read from its case.toml)."""
+    `out` (read from its case file)."""
     if isinstance(case, model.Case):
         return case
     if isinstance(case, int):
         return model.case(case)
-    return cases.read_case(Path(out) / case / "case.toml")
+    return cases.read_case(JobLayout(out).case_file(case))
 
 
 def collect(out, case):
     """RunStatistics of one case of the job in `out` (a Case, Table 1 run or name)."""
     c = case_of(out, case)
     st = RunStatistics(c.name, c)
-    for mode in plots.MODES:
-        directory = stage_dir(out, c, mode)
-        if (directory / "summary.txt").exists():
-            st.modes[mode] = collect_mode(directory)
+    for mode in MODES:
+        files = JobLayout(out).stage(c, mode)
+        if files.summary.exists():
+            st.modes[mode] = collect_mode(files.folder)
     return st
 
 
 def mode_figures(case, summary, mode):
-    """The per-run figures of one stage (report.md's table, results.csv and .json): grain
+    """The per-run figures of one stage (the report's table, the CSV and JSON files): grain
     count, control volume, hops, grain velocity, collision rate, computed transport rate
     (multi only: the single stage's grains carry no rate of the case), contact solve, length
     and convergence of the statistics, wall time."""
@@ -160,7 +184,7 @@ def table_rows(runs):
     return rows
 
 
-# results.csv and results.json: the columns, in order
+# the CSV and JSON files of the results (bedload.layout.JobLayout): the columns, in order
 RESULT_COLUMNS = (
     ("case", "run", "mode", "grains", "length_d", "hop_length_d", "hop_height_d", "u_p",
      "collision_rate", "q_b", "q_mpm", "q_wong_parker", "simulated_s", "blocks", "converged",
@@ -175,7 +199,7 @@ def result_rows(settings, results):
     figure does not apply (q_b of a single stage, slope of a case given u*)."""
     rows = []
     for case in job_cases(settings):
-        for mode in plots.MODES:
+        for mode in MODES:
             summary = results.get(case.name, {}).get(mode)
             if summary is None:
                 continue
@@ -199,11 +223,11 @@ def _plain(value):
 
 
 def write_results(out, settings, results=None):
-    """out/results.csv and out/results.json, one row (object) per case and mode
+    """The CSV and JSON files of the job in `out`, one row (object) per case and mode
     (result_rows); returns their paths."""
-    out = Path(out)
+    where = JobLayout(out)
     rows = result_rows(settings, read_results(out, settings) if results is None else results)
-    csv_path, json_path = out / "results.csv", out / "results.json"
+    csv_path, json_path = where.results_csv, where.results_json
     with open(csv_path, "w", newline="") as stream:
         writer = csv.DictWriter(stream, fieldnames=RESULT_COLUMNS)
         writer.writeheader()
@@ -238,11 +262,11 @@ def git_commit(folder=None):
 
 
 def first_log(out, runs):
-    """log.lammps of the first stage found in `out` (None if there is none); `runs`:
+    """The LAMMPS log of the first stage found in `out` (None if there is none); `runs`:
     Cases, Table 1 runs or names."""
     for run in runs:
-        for mode in plots.MODES:
-            log = stage_dir(out, run, mode) / "log.lammps"
+        for mode in MODES:
+            log = JobLayout(out).stage(run, mode).log
             if log.is_file():
                 return log
     return None
@@ -270,7 +294,7 @@ def preamble(settings, log=None, commit=None):
 
 
 def cases_table(job):
-    """The values of the job's cases (Markdown); each is also OUT/NAME/case.toml."""
+    """The values of the job's cases (Markdown); each is also its case file."""
     header = ["case", "d (cm)", "sigma/rho", "nu (cm^2/s)", "h (cm)", "u* (cm/s)", "slope",
               "tau* Eq. 7 / from u*", "bed", "e / f", "e_p / f_p", "C_M", "k_s (cm)"]
     body = [[c.label, f"{c.d:g}", f"{c.sigma_rel:g}", f"{c.nu:g}", f"{c.h:g}", f"{c.ustar:.4g}",
@@ -289,42 +313,43 @@ def _markdown_table(header, body):
 
 
 def write_report(out, settings, results=None):
-    """out/report.md with out/figures/*.png, and out/results.csv, out/results.json."""
-    out = Path(out)
-    figures = out / "figures"
-    figures.mkdir(parents=True, exist_ok=True)
+    """The report page of the job in `out` with its figures, and the CSV and JSON files
+    (write_results); returns the page's path."""
+    where = JobLayout(out)
+    figure = where.figure
+    where.figures.mkdir(parents=True, exist_ok=True)
     write_results(out, settings, results)
     job = job_cases(settings)
     # the cases' statistics side by side, one process per core (parsing dominates)
     from concurrent.futures import ProcessPoolExecutor
     with ProcessPoolExecutor(min(len(job), os.cpu_count() or 1)) as pool:
-        collected = list(pool.map(collect, [out] * len(job), job))
+        collected = list(pool.map(collect, [where.out] * len(job), job))
     runs = [(case.name, st) for case, st in zip(job, collected) if st.modes]
     made = [
         ("Mean grain velocity just before and just after bed contacts",
-         plots.mean_bed_velocities(runs, figures / "mean_bed_velocities.png")),
+         plots.mean_bed_velocities(runs, figure("mean_bed_velocities"))),
         ("PDFs of u and v just before (in) and just after (out) bed contacts",
          plots.pdf_grid(runs, ("u_in", "v_in", "u_out", "v_out"),
-                        figures / "bed_velocity_pdfs.png",
+                        figure("bed_velocity_pdfs"),
                         xlabel={q: f"{q} (cm/s)" for q in ("u_in", "v_in", "u_out", "v_out")})),
         ("PDFs of incidence and rebound angles at the bed",
-         plots.pdf_grid(runs, ("angle_in", "angle_out"), figures / "angle_pdfs.png",
+         plots.pdf_grid(runs, ("angle_in", "angle_out"), figure("angle_pdfs"),
                         xlabel={"angle_in": "incidence angle (deg)",
                                 "angle_out": "rebound angle (deg)"})),
         ("PDFs of hop height and hop length",
-         plots.pdf_grid(runs, ("hop_height", "hop_length"), figures / "hop_pdfs.png",
+         plots.pdf_grid(runs, ("hop_height", "hop_length"), figure("hop_pdfs"),
                         scale=HOP_SCALE, xlabel={"hop_height": "hop height / d",
                                                  "hop_length": "hop length / d"})),
         ("Trajectories y(x) of a few grains",
-         plots.trajectories(runs, figures / "trajectories.png")),
+         plots.trajectories(runs, figure("trajectories"))),
         ("Existence probability density p(y/d) and mean streamwise grain velocity u_p(y/d)",
-         plots.height_profiles(runs, figures / "height_profiles.png")),
+         plots.height_profiles(runs, figure("height_profiles"))),
         ("PDF of the heights of grain-grain collision points (multi)",
-         plots.collision_heights(runs, figures / "collision_heights.png")),
+         plots.collision_heights(runs, figure("collision_heights"))),
         ("Velocities of two grains across one grain-grain collision (multi)",
-         plots.collision_timeseries(runs, figures / "collision_timeseries.png")),
+         plots.collision_timeseries(runs, figure("collision_timeseries"))),
         ("Convergence: change of p(y) and u_p(y) between blocks",
-         plots.convergence(runs, figures / "convergence.png", settings.tolerance)),
+         plots.convergence(runs, figure("convergence"), settings.tolerance)),
     ]
     rows = table_rows(runs)
     header = ["case", "tau* (Eq. 7 / from u*)", "N single / multi", "L/d multi",
@@ -335,7 +360,7 @@ def write_report(out, settings, results=None):
 
     def pair(row, key, fmt):
         return " / ".join(fmt.format(row[f"{m} {key}"]) if f"{m} {key}" in row else "-"
-                          for m in plots.MODES)
+                          for m in MODES)
 
     body = []
     for row in rows:
@@ -347,14 +372,14 @@ def write_report(out, settings, results=None):
             f"{row.get('multi q_b', float('nan')):.2f}", f"{row['q_mpm']:.2f}",
             f"{row['q_wong_parker']:.2f}",
             " / ".join(f"{row[f'{m} simulated_s']:.1f} ({row[f'{m} blocks']})"
-                       for m in plots.MODES if f"{m} blocks" in row),
+                       for m in MODES if f"{m} blocks" in row),
             " / ".join("yes" if row[f"{m} converged"] else "no"
-                       for m in plots.MODES if f"{m} converged" in row),
+                       for m in MODES if f"{m} converged" in row),
             f"{row.get('multi solve_contacts_mean', float('nan')):.2f} / "
             f"{row.get('multi tolerance_missed', float('nan')):.0f}"])
     agreement_body = []
     for row in rows:
-        for m in plots.MODES:
+        for m in MODES:
             a = row.get(f"{m} agreement")
             if not a:
                 continue
@@ -373,12 +398,13 @@ def write_report(out, settings, results=None):
         "",
         cases_table(job),
         "",
-        "Each case is also OUT/NAME/case.toml (`bedload run --case` runs it again).",
+        f"Each case is also OUT/NAME/{JobLayout.CASE_FILE} (`bedload run --case` runs it "
+        "again).",
         "",
         "## Per-run figures",
         "",
-        "The same figures per case and mode, with every value of the case: results.csv, "
-        "results.json.",
+        f"The same figures per case and mode, with every value of the case: "
+        f"{JobLayout.results_csv.name}, {JobLayout.results_json.name}.",
         "",
         _markdown_table(header, body),
         "",
@@ -397,8 +423,9 @@ def write_report(out, settings, results=None):
         "",
     ]
     for title, path in made:
-        text += [f"## {title}", "", f"![{title}](figures/{Path(path).name})", ""]
-    report = out / "report.md"
+        link = Path(path).relative_to(where.out).as_posix()
+        text += [f"## {title}", "", f"![{title}]({link})", ""]
+    report = where.report
     report.write_text("\n".join(text))
     return report
 

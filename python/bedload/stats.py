@@ -6,8 +6,10 @@ bedload/collisions' height histogram; the summary the input script prints).
 Offline: the same quantities recomputed from the dump and event files, on the same bins.
 
     from bedload import stats
-    online = stats.online_profile("results/run3/single/profile.txt")
-    offline = stats.offline_profile("results/run3/single/grains.dump.gz", online.edges,
+    from bedload.layout import JobLayout
+    stage = JobLayout("results").stage(3, "single")     # the files of run 3, stage 1
+    online = stats.online_profile(stage.profile)
+    offline = stats.offline_profile(stage.dump, online.edges,
                                     first_step=online.first_sample_step)
 
 Every PDF here is a probability density over its bins (counts / (in-range samples x bin
@@ -159,7 +161,7 @@ def read_vector_blocks(path):
 
 
 def read_summary(path):
-    """The `name value` lines the input script prints at the end (summary.txt).
+    """The `name value` lines the input script prints at the end (RunLayout.summary).
 
     Our own: numpy.genfromtxt would make one column of strings of the values, as some are
     words (mode single)."""

@@ -1,25 +1,16 @@
-"""Invariants of a BEDLOAD run, read from the files examples/bedload/in.bedload writes;
-shared by the hard-case tests and bench/accuracy_cost.py."""
+"""Invariants of a BEDLOAD run, read from the files examples/bedload/in.bedload writes
+(bedload.layout.RunLayout); shared by the hard-case tests and bench/contact_solve.py."""
 
 import math
 
 import numpy as np
 
 from bedload import stats
+from bedload.bed import BedRow
 from bedload.dump import DumpFile
 from bedload.events import read_wall_events
-
-D = 0.5    # grain and bed grain diameter (cm)
-
-
-def nearest_bed_distance(x, y, d=D, origin=None):
-    """Distance from grain centres to the nearest bed grain centre (regular bed on y = 0)."""
-    origin = d / 2 if origin is None else origin
-    k = np.round((x - origin) / d)
-    best = np.full(x.shape, np.inf)
-    for dk in (-1, 0, 1):
-        best = np.minimum(best, np.hypot(x - (origin + (k + dk) * d), y))
-    return best
+from bedload.layout import RunLayout, either
+from scenes import D    # grain and bed grain diameter (cm)
 
 
 def nearest_pair_distance(x, y, length):
@@ -44,30 +35,29 @@ def nearest_pair_distance(x, y, length):
 def invariants(folder, grains):
     """Everything the hard-case tests assert, measured: dict of numbers."""
     out = {}
-    summary = stats.read_summary(folder / "summary.txt")
+    files = RunLayout(folder)
+    summary = stats.read_summary(files.summary)
     out["summary_finite"] = all(math.isfinite(v) for v in summary.values()
                                 if isinstance(v, float))
     out["summary"] = summary
-    frames = list(DumpFile(folder / "grains.dump.gz"))
+    frames = list(DumpFile(files.dump))
     length = frames[0].box[0, 1] - frames[0].box[0, 0]
+    bed = BedRow.regular(length, D)
     out["frames"] = len(frames)
     out["counts"] = sorted({f.natoms for f in frames})
     out["dump_finite"] = all(np.all(np.isfinite(f.data)) for f in frames)
-    out["bed_gap_min"] = min(float((nearest_bed_distance(f["x"], f["y"]) / D - 1).min())
+    out["bed_gap_min"] = min(float((bed.nearest_distance(f["x"], f["y"]) / D - 1).min())
                              for f in frames)
     out["overlap_max"] = max(1 - nearest_pair_distance(f["x"], f["y"], length) / D
                              for f in frames)
-    contacts, _ = read_wall_events(folder / "wall.events.gz"
-                                   if (folder / "wall.events.gz").exists()
-                                   else folder / "wall.events")
+    contacts, _ = read_wall_events(either(files.wall_events))
     ke_in = contacts["u_in"] ** 2 + contacts["v_in"] ** 2
     ke_out = contacts["u_out"] ** 2 + contacts["v_out"] ** 2
     out["bed_energy_gain_max"] = float(np.max((ke_out - ke_in) / np.maximum(ke_in, 1e-300))) \
         if ke_in.size else -1.0
-    coll = folder / "collisions.events"
-    if coll.exists() or coll.with_suffix(".events.gz").exists():
-        ev = stats.read_collision_events(coll if coll.exists() else
-                                         folder / "collisions.events.gz")
+    coll = either(files.collision_events)
+    if coll.exists():
+        ev = stats.read_collision_events(coll)
         before = sum(ev[k] ** 2 for k in ("ua", "va", "wa", "ub", "vb", "wb"))
         after = sum(ev[k] ** 2 for k in ("ua_after", "va_after", "wa_after", "ub_after",
                                          "vb_after", "wb_after"))
@@ -75,9 +65,9 @@ def invariants(folder, grains):
         out["collision_energy_gain_max"] = float(np.max((after - before) /
                                                         np.maximum(before, 1e-300))) \
             if before.size else -1.0
-    wall = stats.online_wall_pdfs(folder / "wall_hist.txt")
+    wall = stats.online_wall_pdfs(files.wall_hist)
     out["wall_pdf_integrals"] = [wall[q].integral() for q in stats.WALL_QUANTITIES
                                  if np.any(wall[q].density > 0)]
-    out["pdf_integral"] = stats.online_profile(folder / "profile.txt").integral()
+    out["pdf_integral"] = stats.online_profile(files.profile).integral()
     out["grains"] = grains
     return out

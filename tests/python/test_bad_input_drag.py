@@ -12,20 +12,9 @@ import pytest
 
 from bedload import runner
 from conftest import assert_clear_lammps_error, edit_lines
+from scenes import script
 
-BASE = """units cgs
-dimension 2
-boundary p p p
-atom_style sphere
-neigh_modify delay 0 every 1 check yes
-atom_modify map array
-region box block 0 20 0 20 -0.25 0.25
-create_box 1 box
-create_atoms 1 single 5 10 0
-create_atoms 1 single 10 12 0
-create_atoms 1 single 15 14 0
-set type 1 diameter 0.5
-set type 1 density 2.6
+BASE = script("""\
 fix fluid all bedload/drag fluid 1.0 0.01 addedmass 0.5 weight 980 0 -1 0 flow log 9.4 0.4 0.5 0.0
 fix 2d all enforce2d
 compute layers all chunk/atom bin/1d y 0.0 1.0 units box
@@ -36,7 +25,7 @@ thermo 10
 thermo_style custom step f_fluid[1] f_fluid[5] f_conv[1] f_conv[2]
 run 40
 print "BASE-OK x=$(x[1]:%.17g) y=$(y[1]:%.17g) vy=$(vy[1]:%.17g) blocks=$(f_conv[1]) D=$(f_conv[2])"
-"""
+""", grains=[(5, 10), (10, 12), (15, 14)], box=(0, 20, 0, 20))
 
 F = "fix fluid all bedload/drag"
 FLUID = "fix fluid"    # the line each drag case replaces

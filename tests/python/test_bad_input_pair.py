@@ -14,23 +14,11 @@ import pytest
 
 from bedload import runner
 from conftest import assert_clear_lammps_error, edit_lines, thermo_table
+from scenes import script
 
 # grain 1 (x = 4, vx = 10) and grain 2 (x = 6, vx = -10): contact (gap 1.5 at 20 cm/s) at
 # t = 0.075, in step 76; with e_p = f_p = 0.8 they leave at -8 and +8
-BASE = """units cgs
-dimension 2
-boundary p p p
-atom_style sphere
-atom_modify map array
-comm_modify vel yes
-neigh_modify delay 0 every 1 check yes
-region box block 0 10 0 10 -0.25 0.25
-create_box 2 box
-create_atoms 1 single 4 5 0
-create_atoms 2 single 6 5 0
-set type * diameter 0.5
-set type * density 2.6
-set atom 1 vx 10
+BASE = script("""set atom 1 vx 10
 set atom 2 vx -10
 group grains type 1
 group bed type 2
@@ -45,7 +33,7 @@ thermo 50
 timestep 1e-3
 run 200
 print "BASE-OK vx1=$(vx[1]:%.17g) vx2=$(vx[2]:%.17g) x1=$(x[1]:%.17g) x2=$(x[2]:%.17g) recorded=$(f_coll) pdf6=$(f_coll[6][2]:%.17g)"
-"""
+""", grains=[(4, 5), (6, 5)], grain_types=[1, 2], types=2, ghost_velocities=True)
 
 P = "pair_style bedload/restitution"
 C = "fix coll all bedload/collisions"

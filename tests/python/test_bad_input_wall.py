@@ -15,6 +15,7 @@ import pytest
 from bedload import runner
 from bedload.events import read_wall_events
 from conftest import assert_clear_lammps_error
+from scenes import script
 
 TIMEOUT = 60    # seconds for every run
 WORKERS = 6     # table runs at once: a run mostly waits for MPI to start, not for the CPU
@@ -22,27 +23,13 @@ WORKERS = 6     # table runs at once: a run mostly waits for MPI to start, not f
 # A small valid scene: two grains dropped onto the regular bed, weight from fix bedload/drag.
 WALL = "fix bed all bedload/wall regular diameter 0.5 restitution 0.7 0.4 events ev.txt 10"
 DRAG = "fix fluid all bedload/drag fluid 1.0 0.01 weight 980 0 -1 0"
-BASE = f"""units cgs
-dimension 2
-boundary p f p
-atom_style sphere
-neigh_modify delay 0 every 1 check yes
-atom_modify map array
-region box block 0 10 -1 10 -0.25 0.25
-create_box 1 box
-create_atoms 1 single 5 2 0
-create_atoms 1 single 2 3 0
-set type 1 diameter 0.5
-set type 1 density 2.6
-{DRAG}
-{WALL}
-fix 2d all enforce2d
+BASE = script(DRAG, WALL, """fix 2d all enforce2d
 timestep 1e-3
 thermo 100
 thermo_style custom step time f_bed[1] f_bed[2] f_bed[12]
 run 300
 print "BEDLOAD contacts $(f_bed[1]:%.0f) hops $(f_bed[2]:%.0f)"
-"""
+""", grains=[(5, 2), (2, 3)], box=(0, 10, -1, 10), boundary="p f p")
 S = "fix bedload/wall"
 RW = "restitution 0.7 0.4"
 

@@ -1,5 +1,5 @@
 """The main job beyond Table 1 (issue 12): case files (bedload.cases, bedload.model.make_case),
-`bedload run --case`, --seed, --spinup and --dump-interval, results.csv and results.json,
+`bedload run --case`, --seed, --spinup and --dump-interval, the CSV and JSON results,
 the tqdm progress display, and the readers lammps.formats and numpy provide.
 
 A case file's values are checked one by one (the message names the field, the value and
@@ -25,8 +25,11 @@ import pytest
 from lammps.formats import LogFile
 
 from conftest import REPO
-from bedload import cases, cli, model, pipeline, report, stats
+from bedload import cases, cli, layout, model, pipeline, report, stats
 from bedload.dump import DumpFile
+from bedload.job import read_settings
+from bedload.layout import JobLayout, RunLayout
+from scenes import REFERENCE, D, G, SIGMA_REL
 
 PACKAGE = Path(str(resources.files("bedload")))
 TINY = ("--quick", "--grains", "40", "--single-grains", "20", "--blocks", "2")
@@ -82,19 +85,26 @@ def test_table1_runs_are_cases_of_the_reference_file():
         assert (case.name, case.label, case.run) == (f"run{run}", f"run {run}", run)
         assert (case.h, case.ustar, case.taustar) == (
             reference[f"h_{run}"], reference[f"ustar_{run}"], reference[f"taustar_{run}"])
+        # the paper's values, written out: this test checks the reference file itself
         assert (case.d, case.s, case.ks, case.bed, case.e, case.f, case.e_p, case.f_p) == (
             0.5, 2.6, 0.5, "regular", 0.7, 0.4, 0.8, 0.8)
+    assert (reference["d"], reference["sigma_rel"], reference["rho"], reference["nu"],
+            reference["g"], reference["cm"], reference["kappa"]) == (
+                0.5, 2.6, 1.0, 0.01, 980.0, 0.5, 0.4)
+    assert [(reference[f"h_{run}"], reference[f"ustar_{run}"], reference[f"taustar_{run}"])
+            for run in model.RUNS] == [(3.19, 9.4, 0.11), (6.05, 11.6, 0.16), (8.29, 13.6, 0.23),
+                                       (12.0, 15.6, 0.30), (18.0, 19.1, 0.45)]
 
 
 def test_ustar_from_depth_and_slope():
     case = model.make_case({"h": 10.0, "slope": 0.01})
-    assert case.ustar == pytest.approx(math.sqrt(980.0 * 10.0 * 0.01), rel=1e-15)
-    assert case.taustar == pytest.approx(case.ustar ** 2 / (1.6 * 980.0 * 0.5), rel=1e-15)
+    assert case.ustar == pytest.approx(math.sqrt(G * 10.0 * 0.01), rel=1e-15)
+    assert case.taustar == pytest.approx(case.ustar ** 2 / ((SIGMA_REL - 1) * G * D), rel=1e-15)
     assert model.make_case({"h": 10.0, "slope": 0.01, "g": 981.0}).ustar == pytest.approx(
         math.sqrt(981.0 * 10.0 * 0.01), rel=1e-15)
     # a Table 1 run with a slope: its u* and its tau* label give way
     steep = model.make_case({"run": 3, "slope": 0.02})
-    assert steep.ustar == pytest.approx(math.sqrt(980.0 * 8.29 * 0.02), rel=1e-15)
+    assert steep.ustar == pytest.approx(math.sqrt(G * REFERENCE["h_3"] * 0.02), rel=1e-15)
     assert steep.taustar == pytest.approx(steep.taustar_computed, rel=1e-15) != 0.23
     # a change that keeps the flow keeps the label
     assert model.make_case({"run": 3, "e_p": 0.9}).taustar == 0.23
@@ -180,7 +190,7 @@ def stage_variables(settings, out):
     found = {}
     for case in pipeline.job_cases(settings):
         found[case.name] = [pipeline.make_job(case, mode, settings, out, {}).variables
-                            for mode in ("single", "multi")]
+                            for mode in layout.MODES]
     return found
 
 
@@ -211,8 +221,8 @@ def test_options_reach_the_settings_and_the_lammps_variables(tmp_path):
     variables = stage_variables(settings, tmp_path)["run2"][0]
     assert (variables["seed"], variables["spinup"], variables["dump_time"]) == (9, 0.3, 0.02)
     pipeline.write_settings(tmp_path, settings)
-    assert pipeline.read_settings(tmp_path) == settings
-    assert "seed 7\n" in (tmp_path / "settings.txt").read_text()
+    assert read_settings(tmp_path) == settings
+    assert "seed 7\n" in JobLayout(tmp_path).settings.read_text()
 
 
 # -- the main job end to end for a case file -------------------------------------------------
@@ -231,7 +241,7 @@ def flume_job(tmp_path_factory):
 
 def test_case_run_writes_results_csv_and_json(flume_job):
     out, case, proc = flume_job
-    with open(out / "results.csv", newline="") as stream:
+    with open(JobLayout(out).results_csv, newline="") as stream:
         reader = csv.DictReader(stream)
         rows = list(reader)
     assert tuple(reader.fieldnames) == report.RESULT_COLUMNS
@@ -241,7 +251,7 @@ def test_case_run_writes_results_csv_and_json(flume_job):
                    "spinup", "dump_interval"):
         assert column in reader.fieldnames, column
     assert [(r["case"], r["mode"]) for r in rows] == [("flume", "single"), ("flume", "multi")]
-    objects = json.loads((out / "results.json").read_text())
+    objects = json.loads(JobLayout(out).results_json.read_text())
     assert [tuple(o) for o in objects] == [report.RESULT_COLUMNS] * 2
     single, multi = objects
     assert single["grains"] == 20 and multi["grains"] > 0
@@ -258,20 +268,21 @@ def test_case_run_writes_results_csv_and_json(flume_job):
 
 def test_case_run_reaches_lammps(flume_job):
     out, case, _ = flume_job
-    for mode in ("single", "multi"):
-        summary = stats.read_summary(out / "flume" / mode / "summary.txt")
+    for mode in layout.MODES:
+        files = JobLayout(out).stage("flume", mode)
+        summary = stats.read_summary(files.summary)
         assert (summary["case"], summary["run"]) == ("flume", 0)
         assert summary["ustar"] == pytest.approx(case.ustar, rel=1e-12)
         assert summary["taustar"] == pytest.approx(case.taustar, rel=1e-12)
         assert summary["dt"] == pytest.approx(case.dt_eq7, rel=1e-12)
-        steps = DumpFile(out / "flume" / mode / "grains.dump.gz").timesteps
+        steps = DumpFile(files.dump).timesteps
         assert np.all(np.diff(steps) == round(0.02 / summary["dt"]))    # --dump-interval
-        log = (out / "flume" / mode / "log.lammps").read_text()
+        log = files.log.read_text()
         assert "bedload/wall random 7 diameter 0.5 plane 0.0 restitution 0.6 0.4" in log
     # stage 2 starts clear of the random bed that fix bedload/wall builds
-    multi = out / "flume" / "multi"
-    bed = np.loadtxt(multi / "bed.txt", ndmin=2)
-    init = (multi / "init.data").read_text().splitlines()
+    multi = JobLayout(out).stage("flume", "multi")
+    bed = np.loadtxt(multi.bed_file, ndmin=2)
+    init = multi.init.read_text().splitlines()
     atoms = init.index("Atoms # sphere")
     rows = np.array([line.split() for line in init[atoms + 2:init.index("Velocities") - 1]],
                     dtype=float)
@@ -282,15 +293,16 @@ def test_case_run_reaches_lammps(flume_job):
 
 def test_case_run_report_and_its_case_file(flume_job):
     out, case, _ = flume_job
-    text = (out / "report.md").read_text()
+    job = JobLayout(out)
+    text = job.report.read_text()
     assert text.startswith("# BEDLOAD main job: flume, single and multi")
     assert "## Cases" in text and "| flume |" in text and "random (seed 7)" in text
-    assert cases.read_case(out / "flume" / "case.toml") == case
-    assert pipeline.read_settings(out).cases == (case,)
-    (out / "results.csv").unlink()
+    assert cases.read_case(job.case_file("flume")) == case
+    assert read_settings(out).cases == (case,)
+    job.results_csv.unlink()
     proc = bedload_command("report", "--out", str(out))
     assert proc.returncode == 0, proc.stderr
-    assert (out / "results.csv").is_file() and "BEDLOAD flume" in proc.stdout
+    assert job.results_csv.is_file() and "BEDLOAD flume" in proc.stdout
 
 
 def test_plain_progress_lines_when_not_a_terminal(flume_job):
@@ -309,13 +321,13 @@ def test_seed_changes_the_start_and_the_same_seed_reproduces_it(tmp_path):
         pipeline.run_all(replace(settings, seed=seed), tmp_path / name, stream=io.StringIO())
 
     def start(name, mode):
-        first = DumpFile(tmp_path / name / "run1" / mode / "grains.dump.gz")[0]
+        first = DumpFile(JobLayout(tmp_path / name).stage(1, mode).dump)[0]
         return first.data
 
-    for mode in ("single", "multi"):
+    for mode in layout.MODES:
         assert np.array_equal(start("a", mode), start("b", mode)), mode
     assert not np.array_equal(start("a", "single"), start("c", "single"))
-    init = {name: (tmp_path / name / "run1" / "multi" / "init.data").read_text()
+    init = {name: JobLayout(tmp_path / name).stage(1, "multi").init.read_text()
             for name in "abc"}
     assert init["a"] == init["b"] != init["c"]
 
@@ -331,7 +343,7 @@ def test_progress_on_a_terminal_shows_tqdm_bars(tmp_path):
     pytest.importorskip("tqdm")
     job = pipeline.Job(3, "multi", tmp_path, {}, total_steps=1000, block_steps=100,
                        spinup_steps=100)
-    (tmp_path / "log.lammps").write_text("   Step Time v_N\n       0  0  100\n"
+    RunLayout(tmp_path).log.write_text("   Step Time v_N\n       0  0  100\n"
                                          "     550  0.4  100\n")
     job.started = __import__("time").time() - 10.0
     stream = Terminal()
@@ -364,8 +376,8 @@ def chunk_blocks_by_rows(path):
 
 def test_chunk_reader_is_lammps_formats_and_equals_the_rows(flume_job):
     out, _, _ = flume_job
-    for mode in ("single", "multi"):
-        path = out / "flume" / mode / "profile.txt"
+    for mode in layout.MODES:
+        path = JobLayout(out).stage("flume", mode).profile
         blocks = stats.read_chunk_blocks(path)
         reference = chunk_blocks_by_rows(path)
         assert len(blocks) == len(reference) >= 2
@@ -379,7 +391,7 @@ def test_chunk_reader_is_lammps_formats_and_equals_the_rows(flume_job):
 
 def test_collision_reader_is_numpy_and_equals_the_values(flume_job, tmp_path):
     out, _, _ = flume_job
-    path = out / "flume" / "multi" / "collisions.events.gz"
+    path = layout.gz(JobLayout(out).stage("flume", "multi").collision_events)
     events = stats.read_collision_events(path)
     import gzip
     with gzip.open(path, "rt") as stream:
@@ -400,13 +412,13 @@ def test_progress_reads_the_log_itself_as_lammps_formats_waits_for_the_run_end(f
     """lammps.formats.LogFile keeps a run's thermo rows once the run has ended: a log in
     progress has none, where the progress display needs its last step."""
     out, _, _ = flume_job
-    log = out / "flume" / "single" / "log.lammps"
+    log = JobLayout(out).stage("flume", "single").log
     finished = LogFile(str(log))
     job = pipeline.Job("flume", "single", log.parent, {}, 1, 1, 0)
     job.poll()
     assert job.step == finished.runs[-1]["Step"][-1]
     text = log.read_text()
-    partial = write(tmp_path / "log.lammps", text[:text.rindex("Loop time")])
+    partial = write(RunLayout(tmp_path).log, text[:text.rindex("Loop time")])
     in_progress = LogFile(str(partial))
     assert len(in_progress.runs) == len(finished.runs) - 1
     job = pipeline.Job("flume", "single", tmp_path, {}, 1, 1, 0)

@@ -11,12 +11,11 @@ import numpy as np
 import pytest
 from scipy.spatial import cKDTree
 
-import bedload
 from bedload import runner
 from bedload.dump import read_frames
-from conftest import REPO, sorted_by_id, thermo_table
+from conftest import REPO, thermo_table
+from scenes import D, instance, script, sorted_by_id, write_data
 
-D = 0.5
 TOLERANCE = 0.01          # the pair's default overlap tolerance, fraction of d
 ROUND_OFF = 1e-6          # of d, positions printed with 10 digits
 ENERGY_ROUND_OFF = 1e-12
@@ -74,16 +73,7 @@ def test_3d_landing_comes_to_rest_within_the_tolerance(tmp_path):
     assert "steps that missed the overlap tolerance 0" in summary
 
 
-PILE = """units cgs
-dimension 2
-boundary p f p
-atom_style sphere
-atom_modify map array
-comm_modify vel yes
-neigh_modify delay 0 every 1 check yes
-region box block 0 {length} -1 20 -0.25 0.25
-create_box 1 box
-read_data {data} add append
+PILE = """read_data {data} add append
 neighbor 0.5 bin
 pair_style bedload/restitution
 pair_coeff * * 0.8 0.8
@@ -109,19 +99,18 @@ def pile_data(path, rows=10, base=55, count=500, length=40.0):
         for i in range(base - k):
             sites.append(((1.0 + 0.5 * k + i) * D, y))
     sites = sites[:count]
-    lines = ["pile", "", f"{len(sites)} atoms", "1 atom types", "", f"0 {length} xlo xhi",
-             "-1 20 ylo yhi", "-0.25 0.25 zlo zhi", "", "Atoms # sphere", ""]
-    lines += [f"{k + 1} 1 {D} 2.65 {x:.12g} {y:.12g} 0" for k, (x, y) in enumerate(sites)]
-    path.write_text("\n".join(lines) + "\n")
+    write_data(path, "pile", ((0, length), (-1, 20), (-D / 2, D / 2)), sites, density=2.65,
+               digits=12)
     return len(sites)
 
 
 def test_2d_pile_on_the_regular_bed_stays_at_rest(tmp_path):
     count = pile_data(tmp_path / "pile.data")
     assert count == 500
-    lmp = bedload.lammps(cmdargs=["-log", "none", "-screen", "none", "-nocite"])
+    lmp = instance()
     try:
-        lmp.commands_string(PILE.format(length=40.0, data=tmp_path / "pile.data"))
+        lmp.commands_string(script(PILE.format(data=tmp_path / "pile.data"), box=(0, 40.0, -1, 20),
+                                   boundary="p f p", ghost_velocities=True, material=False))
         lmp.command("run 1000")    # settles onto the bed (0.73 s)
         x0 = sorted_by_id(lmp, lmp.numpy.extract_atom("x")[:, :2]).copy()
         energies, worst = [], 0.0
@@ -146,15 +135,7 @@ def test_2d_pile_on_the_regular_bed_stays_at_rest(tmp_path):
         lmp.close()
 
 
-CLUSTER3D = """units cgs
-dimension 3
-boundary p p p
-atom_style sphere
-atom_modify map array sort {sort}
-comm_modify vel yes
-neigh_modify delay 0 every 1 check yes
-read_data cluster.data
-neighbor 0.5 bin
+CLUSTER3D = """neighbor 0.5 bin
 pair_style bedload/restitution
 pair_coeff * * 0.7 0.5
 fix fluid all bedload/drag fluid 1.0 0.01 drag off addedmass 0
@@ -179,19 +160,15 @@ def write_cluster3d(path, side=6, spacing=0.505, box=4.0, seed=11):
     grid = (np.arange(side) + 0.5) * spacing
     pts = np.array([(a, b, c) for a in grid for b in grid for c in grid])
     vel = rng.normal(0.0, 10.0, pts.shape)
-    lines = ["cluster", "", f"{len(pts)} atoms", "1 atom types", "", f"0 {box} xlo xhi",
-             f"0 {box} ylo yhi", f"0 {box} zlo zhi", "", "Atoms # sphere", ""]
-    lines += [f"{k + 1} 1 {D} 2.65 {p[0]:.17g} {p[1]:.17g} {p[2]:.17g}" for k, p in enumerate(pts)]
-    lines += ["", "Velocities", ""]
-    lines += [f"{k + 1} {u:.17g} {v:.17g} {w:.17g} 0 0 0" for k, (u, v, w) in enumerate(vel)]
-    path.write_text("\n".join(lines) + "\n")
+    write_data(path, "cluster", ((0, box), (0, box), (0, box)), pts, vel, density=2.65)
 
 
 def run_cluster3d(tmp_path, name, nprocs=1, sort="1000 0.0"):
     folder = tmp_path / name
     folder.mkdir()
     write_cluster3d(folder / "cluster.data")
-    (folder / "in.cluster").write_text(CLUSTER3D.format(sort=sort))
+    (folder / "in.cluster").write_text(script(CLUSTER3D, data="cluster.data", dimension=3,
+                                              sort=sort, ghost_velocities=True))
     out = runner.run("lmp_bedload", folder / "in.cluster", nprocs=nprocs).stdout
     return thermo_table(out), read_frames(folder / "final.dump")[-1]
 

@@ -17,7 +17,7 @@ from pathlib import Path
 
 import pytest
 
-import bedload
+from scenes import instance, script
 
 REPO = Path(__file__).resolve().parents[2]
 DOC = REPO / "doc"
@@ -206,21 +206,7 @@ def output_tables(page):
     return tables
 
 
-SCENE = """
-units cgs
-dimension 2
-boundary p f p
-atom_style sphere
-atom_modify map array
-comm_modify vel yes
-region box block 0 10 -0.5 5 -0.25 0.25
-create_box 1 box
-create_atoms 1 single 1.0 1.0 0
-create_atoms 1 single 2.0 1.2 0
-set type 1 diameter 0.5
-set type 1 density 2.6
-neigh_modify delay 0 every 1 check yes
-pair_style bedload/restitution
+SCENE = script("""pair_style bedload/restitution
 pair_coeff * * 0.8 0.8
 fix fluid all bedload/drag fluid 1.0 0.01 weight 980 0 -1 0 flow log 9.4 0.4 0.5 0.0
 fix bed all bedload/wall regular diameter 0.5 restitution 0.7 0.4
@@ -232,7 +218,8 @@ fix 2d all enforce2d
 compute pairout all pair bedload/restitution
 timestep 1e-4
 run 10 post no
-"""
+""", grains=[(1.0, 1.0), (2.0, 1.2)], box=(0, 10, -0.5, 5), boundary="p f p",
+               ghost_velocities=True)
 
 # doc page -> how its style is found in the scene
 PAGES = {
@@ -248,7 +235,7 @@ PAGES = {
 def output_sizes():
     """{page: {kind: size}} from a LAMMPS instance holding every style (0: no such output)."""
     from lammps import (LMP_SIZE_COLS, LMP_SIZE_VECTOR, LMP_STYLE_ATOM, LMP_STYLE_GLOBAL)
-    lmp = bedload.lammps(cmdargs=["-log", "none", "-screen", "none", "-nocite"])
+    lmp = instance()
     try:
         lmp.commands_string(SCENE)
 

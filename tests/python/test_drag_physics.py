@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from conftest import D, G, NU, RHO, SIGMA_REL
+from scenes import D, G, NU, RHO, SIGMA_REL
 
 # tolerances (relative unless named otherwise)
 RTOL_TERMINAL = 1e-3        # the 0.1%; the scheme's fixed point is exact, we see ~1e-14

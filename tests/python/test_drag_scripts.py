@@ -9,27 +9,14 @@ import pytest
 from bedload import runner
 from bedload.dump import read_frames
 from conftest import expect_lammps_error
-
-HEADER = """units cgs
-dimension {dim}
-boundary p p p
-atom_style {style}
-neigh_modify delay 0 every 1 check yes
-atom_modify map array
-region box block 0 20 0 20 {zlo} {zhi}
-create_box 1 box
-create_atoms 1 single 10 10 0
-{setup}
-"""
+from scenes import D, instance, script, write_data
 
 
-def script(tmp_path, body, dim=2, style="sphere", setup=None, name="in.test"):
-    if setup is None:
-        setup = "set type 1 diameter 0.5\nset type 1 density 2.6" if style == "sphere" else \
-            "mass 1 1.0"
-    zlo, zhi = (-0.25, 0.25) if dim == 2 else (0, 20)
+def write_script(tmp_path, body, style="sphere", name="in.test"):
+    """One grain in a 20 cm box (an atom style without radius: of unit mass), then `body`."""
     path = tmp_path / name
-    path.write_text(HEADER.format(dim=dim, style=style, zlo=zlo, zhi=zhi, setup=setup) + body)
+    path.write_text(script(body, grains=[(10, 10)], box=(0, 20, 0, 20), atom_style=style,
+                           material=True if style == "sphere" else "mass 1 1.0"))
     return path
 
 
@@ -73,34 +60,27 @@ BAD_INPUT = [
 @pytest.mark.parametrize("case", BAD_INPUT, ids=[c[0] for c in BAD_INPUT])
 def test_bad_input_is_a_clear_error(tmp_path, lammps_runner, case):
     _, body, fragment = case
-    error = expect_lammps_error(lammps_runner, script(tmp_path, body + "\nrun 0\n"), fragment)
+    error = expect_lammps_error(lammps_runner, write_script(tmp_path, body + "\nrun 0\n"), fragment)
     assert error.startswith("ERROR: fix bedload/drag") or "Expected floating" in error
 
 
 def test_atom_style_without_radius_is_an_error(tmp_path, lammps_runner):
-    expect_lammps_error(lammps_runner, script(tmp_path, f"{FIX} fluid 1 0.01\n", style="atomic"),
+    expect_lammps_error(lammps_runner,
+                        write_script(tmp_path, f"{FIX} fluid 1 0.01\n", style="atomic"),
                         "requires per-atom radius and mass (atom_style sphere)")
 
 
 def test_point_particle_is_an_error(tmp_path, lammps_runner):
     body = f"set type 1 diameter 0.0\n{FIX} fluid 1 0.01\nrun 0\n"
-    expect_lammps_error(lammps_runner, script(tmp_path, body), "needs radius > 0 and mass > 0")
+    expect_lammps_error(lammps_runner, write_script(tmp_path, body),
+                        "needs radius > 0 and mass > 0")
 
 
 # ---------------------------------------------------------------------------
 # A deterministic many-grain scene: grains in the log-law flow, settling through a
 # periodic box (no bed yet), written with full precision. The grains come from a data
 # file so that their ids do not depend on the number of ranks.
-SCENE = """variable nsteps index 400
-units cgs
-dimension 2
-boundary p p p
-atom_style sphere
-neigh_modify delay 0 every 1 check yes
-atom_modify map array
-comm_modify cutoff 1.0
-read_data grains.data
-fix fluid all bedload/drag fluid 1.0 0.01 addedmass 0.5 weight 980 0 -1 0 &
+SCENE = script("""fix fluid all bedload/drag fluid 1.0 0.01 addedmass 0.5 weight 980 0 -1 0 &
     flow log 13.6 0.4 0.5 0.0
 fix 2d all enforce2d
 timestep 0.002
@@ -109,20 +89,15 @@ thermo_style custom step f_fluid[1] f_fluid[2] f_fluid[5]
 run ${nsteps}
 write_dump all custom final.dump id x y vx vy ix iy f_fluid[1] f_fluid[4] &
     modify sort id format float %.17g
-"""
+""", data="grains.data", comm_cutoff=1.0, prelude="variable nsteps index 400")
 
 
 def write_grains(path, count=300, seed=12345, box=(40.0, 20.0)):
-    """A data file of `count` grains (d = 0.5 cm, sigma = 2.6 g/cm^3) at random positions."""
+    """A data file of `count` grains of the reference material at random positions."""
     rng = np.random.default_rng(seed)
     xy = rng.uniform((0, 0), box, size=(count, 2))
     vel = rng.normal(0.0, 10.0, size=(count, 2))
-    lines = ["BEDLOAD test grains", "", f"{count} atoms", "1 atom types", "",
-             f"0 {box[0]} xlo xhi", f"0 {box[1]} ylo yhi", "-0.25 0.25 zlo zhi", "", "Atoms # sphere", ""]
-    lines += [f"{i + 1} 1 0.5 2.6 {x:.17g} {y:.17g} 0" for i, (x, y) in enumerate(xy)]
-    lines += ["", "Velocities", ""]
-    lines += [f"{i + 1} {u:.17g} {v:.17g} 0 0 0 0" for i, (u, v) in enumerate(vel)]
-    path.write_text("\n".join(lines) + "\n")
+    write_data(path, "BEDLOAD test grains", ((0, box[0]), (0, box[1]), (-D / 2, D / 2)), xy, vel)
 
 
 def run_scene(tmp_path, which, nprocs, name, variables=None, text=SCENE):
@@ -212,7 +187,7 @@ def test_styles_survive_clear(tmp_path, lammps_runner):
 def test_python_registration_survives_clear():
     import bedload
     before = bedload.clear_hook_count()
-    lmp = bedload.lammps(cmdargs=["-log", "none", "-screen", "none", "-nocite"])
+    lmp = instance()
     lmp.commands_string("units cgs\natom_style sphere\nregion b block 0 1 0 1 0 1\n"
                         "create_box 1 b\nclear\nunits cgs\natom_style sphere\n"
                         "region b block 0 1 0 1 0 1\ncreate_box 1 b\n"
@@ -244,9 +219,8 @@ def test_drag_example_through_both_runners(lammps_runner):
 
 
 def test_drag_example_from_python(monkeypatch):
-    import bedload
     monkeypatch.chdir(EXAMPLE.parent)
-    lmp = bedload.lammps(cmdargs=["-log", "none", "-screen", "none", "-nocite"])
+    lmp = instance()
     lmp.file(str(EXAMPLE))
     assert lmp.get_natoms() == 4
     u1 = lmp.extract_variable("u1")

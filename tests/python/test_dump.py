@@ -8,15 +8,9 @@ import pytest
 
 from bedload import runner
 from bedload.dump import DumpFile, DumpHeaderError, TruncatedDumpError, read_frames
+from scenes import D, script, write_data
 
-SCRIPT = """units cgs
-dimension 2
-boundary p p p
-atom_style sphere
-neigh_modify delay 0 every 1 check yes
-atom_modify map array
-read_data grains.data
-dump txt all custom 10 out.dump id type x y vx vy
+SCRIPT = script("""dump txt all custom 10 out.dump id type x y vx vy
 dump_modify txt format float %.17g
 dump gz all custom 10 out.dump.gz id type x y vx vy
 dump_modify gz format float %.17g
@@ -26,7 +20,7 @@ run 20
 region cut block 0 5 0 20 -0.25 0.25
 delete_atoms region cut
 run 20
-"""
+""", data="grains.data")
 
 
 @pytest.fixture(scope="module")
@@ -37,12 +31,8 @@ def written(tmp_path_factory):
     xy = rng.uniform(0.5, 19.5, (n, 2))
     vel = rng.normal(0, 5, (n, 2))
     order = rng.permutation(n)    # ids in the data file in shuffled order
-    lines = ["grains", "", f"{n} atoms", "1 atom types", "", "0 20 xlo xhi", "0 20 ylo yhi",
-             "-0.25 0.25 zlo zhi", "", "Atoms # sphere", ""]
-    lines += [f"{k + 1} 1 0.5 2.6 {xy[k, 0]:.17g} {xy[k, 1]:.17g} 0" for k in order]
-    lines += ["", "Velocities", ""]
-    lines += [f"{k + 1} {vel[k, 0]:.17g} {vel[k, 1]:.17g} 0 0 0 0" for k in order]
-    (folder / "grains.data").write_text("\n".join(lines) + "\n")
+    write_data(folder / "grains.data", "grains", ((0, 20), (0, 20), (-D / 2, D / 2)), xy[order],
+               vel[order], ids=order + 1)
     (folder / "in.dump").write_text(SCRIPT)
     runner.run("lmp_bedload", folder / "in.dump")
     return folder, xy, vel

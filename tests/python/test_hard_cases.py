@@ -21,27 +21,36 @@ import math
 import numpy as np
 import pytest
 
-from conftest import REPO
 import hard_cases
-from bedload import model, pipeline, runner, stats
+from bedload import model, paths, pipeline, runner
+from bedload.bed import BedRow
 from bedload.dump import DumpFile
+from bedload.layout import RunLayout
+from scenes import C_RE, CM, D, DENSITY, G, RHO, SIGMA_REL
 
-SCRIPT = REPO / "examples" / "bedload" / "in.bedload"
-D = hard_cases.D
+SCRIPT = paths.main_script()
 OVERLAP_TOLERANCE = 0.01      # pair bedload/restitution's default tolerance
 ROUND_OFF = 1e-6              # of d, for positions printed with 10 digits
 ENERGY_ROUND_OFF = 1e-12
-USTAR_TAU1 = math.sqrt(1.0 * 1.6 * 980 * 0.5)     # 28.0 cm/s: tau* = 1.0
-USTAR_TAU15 = math.sqrt(1.5 * 1.6 * 980 * 0.5)    # 34.3 cm/s: tau* = 1.5
+
+
+def ustar_of(taustar):
+    """u* of the Shields number tau* for the reference grains: sqrt(tau* (s - 1) g d)."""
+    return math.sqrt(taustar * (SIGMA_REL - 1) * G * D)
+
+
+USTAR_TAU1 = ustar_of(1.0)     # 28.0 cm/s: tau* = 1.0
+USTAR_TAU15 = ustar_of(1.5)    # 34.3 cm/s: tau* = 1.5
 
 
 def run_case(folder, grains, **variables):
-    settings = {"bl_potentials": REPO / "potentials", "mode": "multi", "grains": grains,
+    files = RunLayout(folder)
+    settings = {"bl_potentials": paths.potentials(), "mode": "multi", "grains": grains,
                 "length": 100, "blocks": 3, "block": 0.5, "spinup": 0.5, "trace_time": 0.02,
-                "dump_time": 0.02, "out": folder}
+                "dump_time": 0.02, **files.variables()}
     settings.update(variables)
     runner.run("lmp_bedload", SCRIPT, variables=settings,
-               extra_args=("-log", str(folder / "log.lammps"), "-screen", "none"))
+               extra_args=("-log", str(files.log), "-screen", "none"))
     return hard_cases.invariants(folder, grains)
 
 
@@ -106,7 +115,7 @@ def test_grains_at_rest_stay_on_the_bed(tmp_path):
     assert_stable(found)
     s = found["summary"]
     assert s["resting"] >= 0.8 * 100
-    last = list(DumpFile(tmp_path / "grains.dump.gz"))[-1]
+    last = list(DumpFile(RunLayout(tmp_path).dump))[-1]
     assert np.all(last["y"] < 1.2 * D)     # on the bed: centres below 1.2 d
     # resting grains are on the bed surface (they slide along it without friction: no
     # rotation in the model): within 2e-3 d of touching a bed grain (measured: at most
@@ -114,7 +123,8 @@ def test_grains_at_rest_stay_on_the_bed(tmp_path):
     # grain pressed by a resting neighbour by its velocity change times the step, about
     # g' dt^2 = 1.3e-3 d here, before the bed places it again in the next step)
     resting = last["f_bed[1]"] == 2
-    gap = hard_cases.nearest_bed_distance(last["x"][resting], last["y"][resting]) / D - 1
+    bed = BedRow.regular(s["length"], D)
+    gap = bed.nearest_distance(last["x"][resting], last["y"][resting]) / D - 1
     assert np.all(gap >= -ROUND_OFF) and np.all(gap < 2e-3), gap
     # sliding along the bed: vertical speed below the horizontal one, up to what one step of
     # the weight gives (resting neighbours push each other through the contact solve)
@@ -140,9 +150,9 @@ def test_stiff_drag_response_time_a_hundredth_of_the_step(tmp_path):
     nu = 6000.0     # cm^2/s: the Stokes response time M / (3 pi rho nu d) is 0.01 dt
     found = run_case(tmp_path, 100, bl_run=3, nu=nu)
     s = found["summary"]
-    mass = 2.6 * math.pi / 6 * D ** 3
-    inertia = mass + 0.5 * 1.0 * math.pi / 6 * D ** 3
-    response = inertia / (0.5 * 1.0 * math.pi / 4 * D ** 2 * 24 * nu / D)
+    mass = DENSITY * math.pi / 6 * D ** 3
+    inertia = mass + CM * RHO * math.pi / 6 * D ** 3
+    response = inertia / (0.5 * RHO * math.pi / 4 * D ** 2 * C_RE * nu / D)
     assert response <= 0.01 * s["dt"] * 1.0001, (response, s["dt"])
     assert_stable(found)
 
@@ -152,7 +162,7 @@ def test_grains_faster_than_one_diameter_per_step(tmp_path):
     # solve this case needed 3000 rounds (at 100, 1-2% of the steps ran out of them)
     found = run_case(tmp_path, 300, bl_run=5, dt_factor=8)
     s = found["summary"]
-    frames = list(DumpFile(tmp_path / "grains.dump.gz"))
+    frames = list(DumpFile(RunLayout(tmp_path).dump))
     fastest = max(float(np.hypot(f["vx"], f["vy"]).max()) for f in frames)
     assert fastest * s["dt"] > 1.2 * D, fastest * s["dt"] / D
     assert_stable(found)

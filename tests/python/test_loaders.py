@@ -8,20 +8,13 @@ import subprocess
 import pytest
 
 from bedload import runner
+from scenes import script
 
 FIXES = ("bedload/collisions", "bedload/converge", "bedload/drag", "bedload/wall")
 PAIRS = ("bedload/restitution",)
 COEFFS = ("1 1 0.8 0.6", "1 2 0.3 0.4", "2 2 0.5 0.9")    # pair ij lines of the scene
 
-SETUP = """units cgs
-dimension 2
-boundary p f p
-atom_style sphere
-atom_modify map array
-comm_modify vel yes
-neigh_modify delay 0 every 1 check yes
-pair_style bedload/restitution
-"""
+SETUP = dict(boundary="p f p", ghost_velocities=True, setup="pair_style bedload/restitution")
 FIXES_SCRIPT = f"""fix fluid all bedload/drag fluid 1.0 0.01 weight 980 0 -1 0
 fix bed all bedload/wall regular diameter 0.5 plane 0.0 &
     coeffs {runner.REPO / "potentials" / "bedload_wall.coeffs"} regular
@@ -29,25 +22,13 @@ fix coll all bedload/collisions
 fix 2d all enforce2d
 timestep 1e-4
 """
-SCENE = SETUP + """region box block 0 20 -0.5 10 -0.25 0.25
-create_box 2 box
-create_atoms 1 single 2.0 2.0 0
-create_atoms 2 single 5.0 3.0 0
-create_atoms 1 single 8.0 4.0 0
-set type * diameter 0.5
-set type * density 2.6
-set atom 2 vx 10.0 vy 5.0
-pair_coeff 1 1 0.8 0.6
-pair_coeff 2 2 0.5 0.9
-pair_coeff 1 2 0.3 0.4
-""" + FIXES_SCRIPT + """run 10
-write_restart scene.restart
-write_data reference.data pair ij
-"""
-READ_BACK = SETUP + "read_data {data}\n" + FIXES_SCRIPT + """run 0 post no
-write_data again.data pair ij
-run 10
-"""
+SCENE = script("pair_coeff 1 1 0.8 0.6", "pair_coeff 2 2 0.5 0.9", "pair_coeff 1 2 0.3 0.4",
+               FIXES_SCRIPT, "run 10", "write_restart scene.restart",
+               "write_data reference.data pair ij",
+               grains=[(2.0, 2.0), (5.0, 3.0, 10.0, 5.0), (8.0, 4.0)], grain_types=[1, 2, 1],
+               types=2, box=(0, 20, -0.5, 10), **SETUP)
+READ_BACK = script(FIXES_SCRIPT, "run 0 post no", "write_data again.data pair ij", "run 10",
+                   data="{data}", **SETUP)
 
 
 def lmp_bedload(args, cwd, nprocs=1):

@@ -9,17 +9,22 @@ frames) agree within 3x the L1 distance their sampling errors explain.
 
 import io
 import math
+import re
 from dataclasses import replace
+from pathlib import Path
 
 import numpy as np
 import pytest
 
-from conftest import REPO, expect_lammps_error
-from bedload import model, pipeline, report, runner, stats
+from conftest import expect_lammps_error
+from bedload import layout, model, paths, pipeline, report, runner, stats
+from bedload.bed import BedRow
 from bedload.dump import DumpFile
+from bedload.layout import JobLayout, RunLayout
+from scenes import REFERENCE, D, G, SIGMA_REL, script
 
-SCRIPT = REPO / "examples" / "bedload" / "in.bedload"
-POTENTIALS = REPO / "potentials"
+SCRIPT = paths.main_script()
+POTENTIALS = paths.potentials()
 QUICK = pipeline.QUICK
 
 
@@ -36,17 +41,21 @@ def run3(tmp_path_factory):
 
 def test_pipeline_writes_every_file_and_the_report(run3):
     out, results, _, path, _ = run3
-    for mode in ("single", "multi"):
-        folder = pipeline.stage_dir(out, 3, mode)
-        for name in ("log.lammps", "profile.txt", "converge.txt", "wall.events.gz",
-                     "wall_hist.txt", "grains.dump.gz", "trace.dump", "summary.txt"):
-            assert (folder / name).stat().st_size > 0, (mode, name)
-    multi = pipeline.stage_dir(out, 3, "multi")
-    for name in ("init.data", "collisions.events.gz", "collisions_hist.txt"):
-        assert (multi / name).stat().st_size > 0, name
+    job = JobLayout(out)
+    for mode in layout.MODES:
+        files = job.stage(3, mode)
+        for written in (files.log, files.profile, files.converge, layout.gz(files.wall_events),
+                        files.wall_hist, files.dump, files.trace, files.summary):
+            assert written.stat().st_size > 0, (mode, written.name)
+        assert not files.wall_events.exists()    # replaced by its gz copy
+    multi = job.stage(3, "multi")
+    for written in (multi.init, layout.gz(multi.collision_events), multi.collision_hist):
+        assert written.stat().st_size > 0, written.name
+    assert path == job.report
     text = path.read_text()
-    figures = sorted((out / "figures").glob("*.png"))
-    assert len(figures) == 9
+    figures = sorted(job.figures.glob("*.png"))
+    assert len(figures) == 9 == len(layout.FIGURES)
+    assert figures == sorted(job.figure(name) for name in layout.FIGURES)
     for figure in figures:
         assert figure.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
         assert f"figures/{figure.name}" in text
@@ -96,10 +105,10 @@ def test_online_and_offline_statistics_agree(run3):
 
 def test_multi_stage_conserves_the_grains_it_was_given(run3):
     out, results, st, _, _ = run3
-    multi_dir = pipeline.stage_dir(out, 3, "multi")
-    header = (multi_dir / "init.data").read_text().splitlines()[2]
+    multi = JobLayout(out).stage(3, "multi")
+    header = multi.init.read_text().splitlines()[2]
     placed = int(header.split()[0])
-    counts = {frame.natoms for frame in DumpFile(multi_dir / "grains.dump.gz")}
+    counts = {frame.natoms for frame in DumpFile(multi.dump)}
     assert counts == {placed} and st.modes["multi"].summary["grains"] == placed
     # N = n L W from the single stage's mean velocity and the MPM rate (doc/model.md, section 4)
     case = model.case(3)
@@ -113,7 +122,7 @@ def test_multi_stage_conserves_the_grains_it_was_given(run3):
 def test_stage_two_starts_from_the_single_stage_profile(run3):
     out, _, st, _, _ = run3
     case = model.case(3)
-    init = (pipeline.stage_dir(out, 3, "multi") / "init.data").read_text().splitlines()
+    init = JobLayout(out).stage(3, "multi").init.read_text().splitlines()
     atoms = init.index("Atoms # sphere")
     velocities = init.index("Velocities")
     rows = np.array([line.split() for line in init[atoms + 2:velocities - 1]], dtype=float)
@@ -123,8 +132,8 @@ def test_stage_two_starts_from_the_single_stage_profile(run3):
     dx -= np.round(dx / (st.modes["multi"].summary["length"])) * st.modes["multi"].summary["length"]
     dist = np.hypot(dx, y[:, None] - y[None, :]) + np.eye(len(x)) * 1e9
     assert dist.min() >= case.d * (1 - 1e-9)
-    bed_x = case.d / 2 + np.round((x - case.d / 2) / case.d) * case.d
-    assert np.hypot(x - bed_x, y).min() >= case.d * (1 - 1e-9)
+    bed = BedRow.regular(st.modes["multi"].summary["length"], case.d)
+    assert bed.nearest_distance(x, y).min() >= case.d * (1 - 1e-9)
     # heights follow p(y) of the single stage: mean height within 4 standard errors
     prof = st.modes["single"].profile
     w = prof.pdf * stats.bin_widths(prof.centres)
@@ -144,7 +153,7 @@ def test_progress_line_gives_percent_block_and_time_left(tmp_path):
     the block it is in, and an upper bound of the time left."""
     job = pipeline.Job(3, "multi", tmp_path, {}, total_steps=1000, block_steps=100,
                        spinup_steps=100)
-    (tmp_path / "log.lammps").write_text(
+    RunLayout(tmp_path).log.write_text(
         "thermo_style custom step time v_N\n   Step Time v_N\n       0  0  100\n"
         "     550  0.4  100\n")
     job.started = __import__("time").time() - 10.0
@@ -196,7 +205,8 @@ def test_single_mode_grain_velocities_stay_between_zero_and_the_flow(singles):
     out, _ = singles
     for run in model.RUNS:
         case = model.case(run)
-        frames = list(DumpFile(pipeline.stage_dir(out, run, "single") / "grains.dump.gz"))
+        files = JobLayout(out).stage(run, "single")
+        frames = list(DumpFile(files.dump))
         y = np.concatenate([f["y"] for f in frames])
         u = np.concatenate([f["vx"] for f in frames])
         u_top = float(case.flow_velocity(y.max()))
@@ -204,7 +214,7 @@ def test_single_mode_grain_velocities_stay_between_zero_and_the_flow(singles):
         excess = u - case.flow_velocity(y)
         assert excess.max() <= VELOCITY_MARGIN * u_top, (run, excess.max(), u_top)
         # mean profile: between 0 and the flow at every height with grains
-        prof = stats.online_profile(pipeline.stage_dir(out, run, "single") / "profile.txt")
+        prof = stats.online_profile(files.profile)
         seen = prof.pdf * stats.bin_widths(prof.centres) > 1e-3
         assert np.all(prof.u[seen] > 0), run
         assert np.all(prof.u[seen] < case.flow_velocity(prof.centres[seen])), run
@@ -213,6 +223,7 @@ def test_single_mode_grain_velocities_stay_between_zero_and_the_flow(singles):
 # -- the input script through every runner, and fix bedload/converge ------------------------
 
 def small_variables(tmp_path, mode="multi", **extra):
+    """A short stage in `tmp_path`, its outputs named by in.bedload's defaults."""
     variables = {"bl_potentials": POTENTIALS, "bl_run": 4, "mode": mode, "grains": 40,
                  "length": 60, "block": 0.2, "blocks": 3, "spinup": 0.2, "out": tmp_path,
                  "trace_time": 0.1, "dump_time": 0.05}
@@ -220,19 +231,36 @@ def small_variables(tmp_path, mode="multi", **extra):
     return variables
 
 
+def test_input_script_names_its_outputs_as_the_layout_does():
+    """in.bedload's defaults of the *_file variables are bedload.layout's names (a run by
+    hand writes the pipeline's files), and every output it writes into `out` is named by
+    one of them."""
+    text = SCRIPT.read_text()
+    defaults = dict(re.findall(r"^variable\s+(\w+_file)\s+index\s+(\S+)\s*$", text, re.M))
+    assert defaults == {layout.script_variable(attribute): name
+                        for attribute, name in layout.SCRIPT_FILES.items()}
+    commands = [line for line in text.splitlines() if not line.lstrip().startswith("#")]
+    written = re.findall(r"\$\{out\}/(\S+?)[\s\"']", "\n".join(commands) + "\n")
+    assert sorted(written) == sorted(f"${{{name}}}" for name in defaults)
+    variables = RunLayout(Path("/some/stage")).variables()
+    assert variables["out"] == str(Path("/some/stage").resolve())
+    assert {key: variables[key] for key in defaults} == defaults
+
+
 def test_input_script_runs_unchanged_with_every_runner(lammps_runner, tmp_path):
+    files = RunLayout(tmp_path)
     proc = runner.run(lammps_runner, SCRIPT, variables=small_variables(tmp_path),
-                      extra_args=("-log", str(tmp_path / "log.lammps"), "-screen", "none"))
-    summary = stats.read_summary(tmp_path / "summary.txt")
+                      extra_args=("-log", str(files.log), "-screen", "none"))
+    summary = stats.read_summary(files.summary)
     assert summary["grains"] == 40 and summary["mode"] == "multi"
     assert summary["dt"] == pytest.approx(model.case(4).dt_eq7, rel=1e-12)
     assert summary["collisions"] > 0 and summary["contacts"] > 0
     # the three builds give the same numbers (the reference is lmp_bedload's)
     reference = tmp_path.parent / "reference_summary.txt"
     if lammps_runner == "lmp_bedload":
-        reference.write_text((tmp_path / "summary.txt").read_text())
+        reference.write_text(files.summary.read_text())
     elif reference.exists():
-        assert (tmp_path / "summary.txt").read_text() == reference.read_text()
+        assert files.summary.read_text() == reference.read_text()
 
 
 def test_input_script_runs_from_python(tmp_path):
@@ -247,7 +275,7 @@ def test_input_script_runs_from_python(tmp_path):
         assert lmp.get_natoms() == 40
     finally:
         lmp.close()
-    summary = stats.read_summary(tmp_path / "summary.txt")
+    summary = stats.read_summary(RunLayout(tmp_path).summary)
     assert summary["collisions"] == 0 and summary["hops"] > 0
 
 
@@ -256,26 +284,27 @@ def test_time_step_is_eq7_unless_overridden(tmp_path):
     factor.mkdir()
     runner.run("lmp_bedload", SCRIPT, variables=small_variables(factor, mode="single",
                                                                 dt_factor=4))
-    assert stats.read_summary(factor / "summary.txt")["dt"] == pytest.approx(
+    assert stats.read_summary(RunLayout(factor).summary)["dt"] == pytest.approx(
         4 * model.case(4).dt_eq7, rel=1e-12)
     explicit = tmp_path / "explicit"
     explicit.mkdir()
     runner.run("lmp_bedload", SCRIPT, variables=small_variables(explicit, mode="single",
                                                                 dt=2.5e-4))
-    assert stats.read_summary(explicit / "summary.txt")["dt"] == 2.5e-4
+    assert stats.read_summary(RunLayout(explicit).summary)["dt"] == 2.5e-4
 
 
 def test_converge_stops_the_run_and_reports_the_changes(tmp_path):
     runner.run("lmp_bedload", SCRIPT, variables=small_variables(
         tmp_path, mode="single", blocks=50, tolerance=0.05, grains=200))
-    summary = stats.read_summary(tmp_path / "summary.txt")
-    table = stats.read_converge(tmp_path / "converge.txt")
+    files = RunLayout(tmp_path)
+    summary = stats.read_summary(files.summary)
+    table = stats.read_converge(files.converge)
     assert summary["converged"] == 1
     assert summary["blocks"] < 49          # stopped before the 50 blocks asked for
     assert table[-1, 4] == 1 and np.all(table[:-2, 4] == 0)
     assert np.all(table[-2:, 2] < 0.05) and np.all(table[-2:, 3] < 0.05)
     # the changes it reports are those of the fix ave/chunk blocks it read
-    blocks = stats.read_chunk_blocks(tmp_path / "profile.txt")
+    blocks = stats.read_chunk_blocks(files.profile)
     for row in table:
         k = int(row[1])
         new, old = blocks[k], blocks[k - 1]
@@ -288,17 +317,10 @@ def test_converge_stops_the_run_and_reports_the_changes(tmp_path):
 
 
 # one grain and a fix ave/chunk for fix bedload/converge to read
-CONVERGE_SCENE = """units cgs
-dimension 2
-boundary p f p
-atom_style sphere
-neigh_modify delay 0 every 1 check yes
-region box block 0 10 0 10 -0.25 0.25
-create_box 1 box
-create_atoms 1 single 5 5 0
-compute layers all chunk/atom bin/1d y 0.0 1.0 units box
-fix prof all ave/chunk 1 10 10 layers vx ave running
-"""
+CONVERGE_SCENE = script("compute layers all chunk/atom bin/1d y 0.0 1.0 units box",
+                        "fix prof all ave/chunk 1 10 10 layers vx ave running",
+                        grains=[(5, 5)], box=(0, 10, 0, 10), boundary="p f p", atom_map=False,
+                        material=False)
 
 
 def test_converge_stop_ends_only_its_own_run(tmp_path):
@@ -358,8 +380,8 @@ def test_mode_must_be_single_or_multi(tmp_path):
 
 def test_chunk_reader_rejects_a_cut_block(run3, tmp_path):
     out = run3[0]
-    text = (pipeline.stage_dir(out, 3, "single") / "profile.txt").read_text().splitlines()
-    cut = tmp_path / "profile.txt"
+    text = JobLayout(out).stage(3, "single").profile.read_text().splitlines()
+    cut = tmp_path / "cut_profile.txt"
     cut.write_text("\n".join(text[:-3]) + "\n")
     with pytest.raises(stats.StatsFormatError, match="rows"):
         stats.read_chunk_blocks(cut)
@@ -371,13 +393,16 @@ def test_chunk_reader_rejects_a_cut_block(run3, tmp_path):
 
 def test_model_rates_match_their_formulas():
     case = model.case(1)
-    t = 9.4 ** 2 / (1.6 * 980 * 0.5)
-    scale = math.sqrt(1.6 * 980 * 0.5 ** 3)
+    ustar, label, kappa = REFERENCE["ustar_1"], REFERENCE["taustar_1"], REFERENCE["kappa"]
+    t = ustar ** 2 / ((SIGMA_REL - 1) * G * D)
+    scale = math.sqrt((SIGMA_REL - 1) * G * D ** 3)
     assert case.taustar_computed == pytest.approx(t, rel=1e-12)
     assert case.mpm_rate() == pytest.approx(8 * (t - 0.047) ** 1.5 * scale, rel=1e-12)
     assert case.wong_parker_rate() == pytest.approx(3.97 * (t - 0.0495) ** 1.5 * scale, rel=1e-12)
-    assert case.dt_eq7 == pytest.approx(3.17e-2 * (1 - 2.09 * 0.11 + 2.03 * 0.11 ** 2) * 0.5 / 9.4)
-    assert float(case.flow_velocity(0.5)) == pytest.approx(9.4 / 0.4 * math.log(30), rel=1e-12)
+    assert case.dt_eq7 == pytest.approx(
+        3.17e-2 * (1 - 2.09 * label + 2.03 * label ** 2) * D / ustar)
+    # k_s = d: U(d) = (u*/kappa) ln 30
+    assert float(case.flow_velocity(D)) == pytest.approx(ustar / kappa * math.log(30), rel=1e-12)
     assert float(case.flow_velocity(0.001)) == 0.0
 
 
@@ -387,4 +412,4 @@ def test_pipeline_takes_a_relative_output_folder(tmp_path, monkeypatch):
     settings = replace(QUICK, runs=(1,), blocks=2, single_grains=20, grains=40)
     results = pipeline.run_all(settings, "relative", stream=io.StringIO())
     assert results["run1"]["multi"]["grains"] > 0
-    assert (tmp_path / "relative" / "run1" / "multi" / "log.lammps").stat().st_size > 0
+    assert JobLayout(tmp_path / "relative").stage(1, "multi").log.stat().st_size > 0

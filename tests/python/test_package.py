@@ -1,12 +1,14 @@
 """python/bedload as a package (issue 12): the `bedload` command, one version, files found
 through bedload.paths from explicit settings, and the versions in the report."""
 
+import ast
 import os
 import re
 import shutil
 import subprocess
 import sys
 import tomllib
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import replace
 from importlib import resources
 from pathlib import Path
@@ -15,6 +17,8 @@ import pytest
 
 import bedload
 from bedload import paths, pipeline, report, runner
+from bedload.job import read_settings
+from bedload.layout import JobLayout
 
 REPO = paths.root()
 PACKAGE = Path(str(resources.files("bedload")))
@@ -77,19 +81,19 @@ def test_report_versions_unknown_without_log_or_git(tmp_path):
 
 
 def test_first_log_is_found_in_a_main_job_folder(tmp_path):
-    folder = pipeline.stage_dir(tmp_path, 3, "single")
-    folder.mkdir(parents=True)
-    (folder / "log.lammps").write_text(LOG_START)
-    assert report.first_log(tmp_path, (1, 3)) == folder / "log.lammps"
+    files = JobLayout(tmp_path).stage(3, "single")
+    files.folder.mkdir(parents=True)
+    files.log.write_text(LOG_START)
+    assert report.first_log(tmp_path, (1, 3)) == files.log
     assert report.first_log(tmp_path, (1,)) is None
 
 
 def test_settings_file_round_trip(tmp_path):
     settings = replace(pipeline.QUICK, runs=(3,), runner="plugin", tolerance=0.005)
     pipeline.write_settings(tmp_path, settings)
-    assert pipeline.read_settings(tmp_path) == settings
+    assert read_settings(tmp_path) == settings
     with pytest.raises(paths.PathError, match="no main job ran there"):
-        pipeline.read_settings(tmp_path / "nothing")
+        read_settings(tmp_path / "nothing")
 
 
 def test_no_sys_path_edits():
@@ -149,3 +153,98 @@ def test_package_outside_a_clone_needs_bedload_root(tmp_path):
                            pythonpath=tmp_path / "site")
     assert re.search(rf"^root\s+{re.escape(str(REPO))}\s+\(BEDLOAD_ROOT\)", proc.stdout, re.M), \
         proc.stdout
+
+
+# -- the package's import graph: no module imports one that imports it back ----------------
+
+def package_modules():
+    """{module name: file} of the bedload package ("bedload" for its __init__.py)."""
+    return {"bedload" if path.stem == "__init__" else f"bedload.{path.stem}": path
+            for path in sorted(PACKAGE.glob("*.py"))}
+
+
+def imported_modules(path, modules):
+    """The package modules that the module in `path` imports anywhere in its text (at the
+    top or inside a function), by the ast module: `from . import x`, `from .x import y`,
+    `import bedload.x`, `from bedload import x`."""
+    found = set()
+    for node in ast.walk(ast.parse(path.read_text(), str(path))):
+        if isinstance(node, ast.Import):
+            found.update(alias.name for alias in node.names if alias.name in modules)
+        elif isinstance(node, ast.ImportFrom):
+            if node.level == 1:
+                base = "bedload" + (f".{node.module}" if node.module else "")
+            elif node.level == 0 and node.module and node.module.split(".")[0] == "bedload":
+                base = node.module
+            else:
+                continue
+            if base == "bedload":    # from . import x: the module x, or a name of __init__
+                found.update(f"bedload.{alias.name}" if f"bedload.{alias.name}" in modules
+                             else "bedload" for alias in node.names)
+            else:
+                found.add(base)
+    return found
+
+
+def import_cycle(graph):
+    """A list of modules [a, b, ..., a] that import each other around a circle, or None."""
+    state, stack = {}, []
+
+    def visit(node):
+        state[node] = "open"
+        stack.append(node)
+        for other in sorted(graph.get(node, ())):
+            if state.get(other) == "open":
+                return stack[stack.index(other):] + [other]
+            if other not in state:
+                cycle = visit(other)
+                if cycle:
+                    return cycle
+        stack.pop()
+        state[node] = "done"
+        return None
+
+    for node in sorted(graph):
+        if node not in state:
+            cycle = visit(node)
+            if cycle:
+                return cycle
+    return None
+
+
+def test_import_cycle_finds_a_circle():
+    assert import_cycle({"a": {"b"}, "b": {"c"}, "c": {"a"}}) == ["a", "b", "c", "a"]
+    assert import_cycle({"a": {"b"}, "b": {"a"}}) == ["a", "b", "a"]
+    assert import_cycle({"a": {"b", "c"}, "b": {"c"}, "c": set()}) is None
+
+
+def test_package_modules_import_no_circle():
+    """No two modules of the package import each other, directly or around a longer circle
+    (imports inside functions count too)."""
+    modules = package_modules()
+    graph = {name: imported_modules(path, modules) - {name} for name, path in modules.items()}
+    # the graph is read: the pipeline and the report share the on-disk layout and the job
+    assert {"bedload.layout", "bedload.job"} <= graph["bedload.pipeline"]
+    assert {"bedload.layout", "bedload.job"} <= graph["bedload.report"]
+    assert import_cycle(graph) is None, " -> ".join(import_cycle(graph))
+    assert "bedload.pipeline" not in graph["bedload.report"]
+    assert "bedload.report" not in graph["bedload.pipeline"]
+
+
+def test_every_module_imports_alone_in_a_fresh_interpreter():
+    """Each module imported first, by itself, in a new interpreter (an import circle that
+    works in one order fails in another); bedload.__main__ runs the command, so it is
+    imported as the command itself (--version)."""
+    names = [name for name in package_modules() if name != "bedload.__main__"]
+    env = dict(os.environ, PYTHONPATH=str(PACKAGE.parent))
+
+    def fresh(name):
+        return subprocess.run([sys.executable, "-c", f"import {name}"], capture_output=True,
+                              text=True, env=env, cwd=Path("/"), timeout=120,
+                              stdin=subprocess.DEVNULL)
+
+    with ThreadPoolExecutor(max_workers=4) as pool:
+        results = dict(zip(names, pool.map(fresh, names)))
+    failed = {name: proc.stderr[-2000:] for name, proc in results.items() if proc.returncode}
+    assert not failed, failed
+    assert bedload_command("--version").returncode == 0

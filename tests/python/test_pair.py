@@ -7,12 +7,14 @@ import math
 import numpy as np
 import pytest
 
-import bedload
 from bedload import runner
-from conftest import LammpsScene, closing_factory, expect_lammps_error, sorted_by_id, thermo_table
+from bedload.dump import read_frames
+from conftest import closing_factory, expect_lammps_error, thermo_table
+from scenes import (D, NU, RHO, LammpsScene, instance, script, sorted_by_id,
+                    write_data)
 
-D = 0.5
 RTOL = 1e-12    # binary collisions of straight-moving grains are exact
+FLUID = f"fluid {RHO} {NU}"
 
 
 class Grains(LammpsScene):
@@ -22,27 +24,13 @@ class Grains(LammpsScene):
                  dt=1e-3, box=(0.0, 20.0, 0.0, 20.0), boundary="p p p", extra="",
                  densities=None, diameters=None):
         self.events_path = tmp_path / "collisions.txt"
-        self.lmp = bedload.lammps(cmdargs=["-log", "none", "-screen", "none", "-nocite"])
-        cmds = ["units cgs", "dimension 2", f"boundary {boundary}", "atom_style sphere",
-                "atom_modify map array", "comm_modify vel yes",
-                "neigh_modify delay 0 every 1 check yes",
-                f"region box block {box[0]} {box[1]} {box[2]} {box[3]} -0.25 0.25",
-                "create_box 1 box"]
-        for g in grains:
-            cmds.append(f"create_atoms 1 single {g[0]} {g[1]} 0")
-        cmds += [f"set type 1 diameter {D}", "set type 1 density 2.6"]
-        for i, g in enumerate(grains):
-            cmds.append(f"set atom {i + 1} vx {g[2]} vy {g[3]}")
-            if densities:
-                cmds.append(f"set atom {i + 1} density {densities[i]}")
-            if diameters:
-                cmds.append(f"set atom {i + 1} diameter {diameters[i]}")
-        cmds += [f"pair_style bedload/restitution {pair_args}", f"pair_coeff {coeffs}",
-                 f"fix fluid all bedload/drag fluid 1.0 0.01 {drag}",
-                 f"fix coll all bedload/collisions events {self.events_path} 1",
-                 "fix 2d all enforce2d", "compute p all pair bedload/restitution",
-                 f"timestep {dt}", extra, "run 0 post no"]
-        self.lmp.commands_string("\n".join(cmds))
+        super().__init__(script(
+            f"pair_style bedload/restitution {pair_args}", f"pair_coeff {coeffs}",
+            f"fix fluid all bedload/drag {FLUID} {drag}",
+            f"fix coll all bedload/collisions events {self.events_path} 1",
+            "fix 2d all enforce2d", "compute p all pair bedload/restitution", f"timestep {dt}",
+            extra, "run 0 post no", grains=grains, box=box, boundary=boundary,
+            ghost_velocities=True, densities=densities, diameters=diameters))
 
     def pair(self, index):
         return self.lmp.extract_compute("p", 0, 1)[index]
@@ -112,8 +100,8 @@ def test_restitution_ratios_momentum_unequal_masses(grains):
     g = grains([(5.0, 10.15, 12.0, 0.5), (7.0, 10.0, -4.0, -0.5)], coeffs=f"* * {e} {f}",
                densities=[2.6, 7.8])
     m = g.masses()
-    # inertial masses: fix bedload/drag's added mass (C_M = 0.5, rho = 1) is in every impulse
-    inertia = m + 0.5 * 1.0 * math.pi / 6 * D ** 3
+    # inertial masses: fix bedload/drag's added mass (C_M = 0.5, rho) is in every impulse
+    inertia = m + 0.5 * RHO * math.pi / 6 * D ** 3
     x0, v0 = g.state()
     g.run(300)
     x, v = g.state()
@@ -194,28 +182,14 @@ def test_overlapping_start_separates_without_explosion(grains):
 
 
 def test_grain_squeezed_between_bed_and_grain(tmp_path):
-    lmp = bedload.lammps(cmdargs=["-log", "none", "-screen", "none", "-nocite"])
-    lmp.commands_string("""units cgs
-dimension 2
-boundary p f p
-atom_style sphere
-atom_modify map array
-comm_modify vel yes
-neigh_modify delay 0 every 1 check yes
-region box block 0 10 -1 10 -0.25 0.25
-create_box 1 box
-create_atoms 1 single 5.0 0.44 0
-create_atoms 1 single 5.0 1.2 0
-set type 1 diameter 0.5
-set type 1 density 2.6
-set atom 2 vy -300
-pair_style bedload/restitution
-pair_coeff * * 0.8 0.8
-fix fluid all bedload/drag fluid 1.0 0.01 weight 980 0 -1 0
-fix bed all bedload/wall regular diameter 0.5 restitution 0.7 0.4
-fix 2d all enforce2d
-timestep 2e-3
-run 0 post no""")
+    lmp = instance()
+    lmp.commands_string(script(
+        "set atom 2 vy -300", "pair_style bedload/restitution", "pair_coeff * * 0.8 0.8",
+        f"fix fluid all bedload/drag {FLUID} weight 980 0 -1 0",
+        f"fix bed all bedload/wall regular diameter {D} restitution 0.7 0.4",
+        "fix 2d all enforce2d", "timestep 2e-3", "run 0 post no",
+        grains=[(5.0, 0.44), (5.0, 1.2)], box=(0, 10, -1, 10), boundary="p f p",
+        ghost_velocities=True))
     for _ in range(300):
         lmp.command("run 1 pre no post no")
         x = np.array(lmp.numpy.extract_atom("x")[:2])
@@ -226,15 +200,7 @@ run 0 post no""")
     lmp.close()
 
 
-DETERMINISTIC = """units cgs
-dimension 2
-boundary p p p
-atom_style sphere
-atom_modify map array sort {sort}
-comm_modify vel yes
-neigh_modify delay 0 every 1 check yes
-read_data grains.data
-pair_style bedload/restitution
+DETERMINISTIC = """pair_style bedload/restitution
 pair_coeff * * 0.8 0.8
 fix fluid all bedload/drag fluid 1.0 0.01 drag off addedmass 0
 fix coll all bedload/collisions events events.txt 10
@@ -257,21 +223,16 @@ def write_cluster(path, count=200, seed=5, box=10.0):
     pts = [((i + 0.5) * box / side, (j + 0.5) * box / side) for i in range(side) for j in range(side)]
     pts = np.array(pts[:count]) + rng.uniform(-0.05, 0.05, (count, 2))
     vel = rng.normal(0.0, 15.0, (count, 2))
-    lines = ["grains", "", f"{count} atoms", "1 atom types", "", f"0 {box} xlo xhi",
-             f"0 {box} ylo yhi", "-0.25 0.25 zlo zhi", "", "Atoms # sphere", ""]
-    lines += [f"{k + 1} 1 0.5 2.6 {p[0]:.17g} {p[1]:.17g} 0" for k, p in enumerate(pts)]
-    lines += ["", "Velocities", ""]
-    lines += [f"{k + 1} {u:.17g} {w:.17g} 0 0 0 0" for k, (u, w) in enumerate(vel)]
-    path.write_text("\n".join(lines) + "\n")
+    write_data(path, "grains", ((0, box), (0, box), (-D / 2, D / 2)), pts, vel)
 
 
 def run_cluster(tmp_path, name, nprocs=1, sort="1000 0.0", which="lmp_bedload"):
     folder = tmp_path / name
     folder.mkdir()
     write_cluster(folder / "grains.data")
-    (folder / "in.cluster").write_text(DETERMINISTIC.format(sort=sort))
+    (folder / "in.cluster").write_text(script(DETERMINISTIC, data="grains.data", sort=sort,
+                                              ghost_velocities=True))
     out = runner.run(which, folder / "in.cluster", nprocs=nprocs).stdout
-    from bedload.dump import read_frames
     return folder, out, read_frames(folder / "final.dump")[-1]
 
 
@@ -296,19 +257,13 @@ def test_ranks_and_neighbor_order_give_the_same_collisions(tmp_path):
     assert np.max(np.abs(p - p[0])) < 1e-12 * np.max(np.abs(p[0])) * 100 + 1e-12
 
 
-PAIR_HEADER = """units cgs
-dimension 2
-boundary p p p
-atom_style {style}
-neigh_modify delay 0 every 1 check yes
-comm_modify vel {vel}
-region box block 0 10 0 10 -0.25 0.25
-create_box 2 box
-create_atoms 1 single 5 5 0
-create_atoms 2 single 6 5 0
-{setup}
-"""
-SPHERE = "set type * diameter 0.5\nset type * density 2.6"
+def pair_scene(*body, atom_style="sphere", ghost_velocities=True):
+    """Two grains of two types, 1 cm apart, then `body` (an atomic style: unit masses)."""
+    return script(*body, grains=[(5, 5), (6, 5)], grain_types=[1, 2], types=2,
+                  atom_style=atom_style, ghost_velocities=ghost_velocities, atom_map=False,
+                  material=True if atom_style == "sphere" else "mass * 1.0")
+
+
 PAIR_BAD = [
     ("e-above-1", "pair_style bedload/restitution\npair_coeff * * 1.2 0.8",
      "e_p (tangential restitution) must be a number from 0 to 1, got '1.2'"),
@@ -333,26 +288,26 @@ PAIR_BAD = [
 def test_pair_bad_input_is_a_clear_error(tmp_path, lammps_runner, case):
     _, body, fragment = case
     path = tmp_path / "in.bad"
-    path.write_text(PAIR_HEADER.format(style="sphere", vel="yes", setup=SPHERE) + body + "\nrun 0\n")
+    path.write_text(pair_scene(body, "run 0"))
     expect_lammps_error(lammps_runner, path, fragment)
 
 
 def test_pair_needs_ghost_velocities_and_sphere_atoms(tmp_path, lammps_runner):
     path = tmp_path / "in.bad"
-    path.write_text(PAIR_HEADER.format(style="sphere", vel="no", setup=SPHERE)
-                    + "pair_style bedload/restitution\npair_coeff * * 0.8 0.8\nrun 0\n")
+    path.write_text(pair_scene("pair_style bedload/restitution", "pair_coeff * * 0.8 0.8",
+                               "run 0", ghost_velocities=False))
     expect_lammps_error(lammps_runner, path, "requires ghost velocities")
-    path.write_text(PAIR_HEADER.format(style="atomic", vel="yes", setup="mass * 1.0")
-                    + "pair_style bedload/restitution\npair_coeff * * 0.8 0.8\nrun 0\n")
+    path.write_text(pair_scene("pair_style bedload/restitution", "pair_coeff * * 0.8 0.8",
+                               "run 0", atom_style="atomic"))
     expect_lammps_error(lammps_runner, path, "requires per-atom radius and mass")
 
 
 def test_coefficients_survive_restart_and_data_file(tmp_path):
     first = tmp_path / "in.first"
-    first.write_text(PAIR_HEADER.format(style="sphere", vel="yes", setup=SPHERE)
-                     + "pair_style bedload/restitution rounds 7 tolerance 0.02\n"
-                       "pair_coeff 1 1 0.8 0.6\npair_coeff 2 2 0.5 0.9\npair_coeff 1 2 0.3 0.4\n"
-                       "run 0\nwrite_restart pair.restart\nwrite_data pair.data pair ij\n")
+    first.write_text(pair_scene("pair_style bedload/restitution rounds 7 tolerance 0.02\n"
+                                "pair_coeff 1 1 0.8 0.6\npair_coeff 2 2 0.5 0.9\n"
+                                "pair_coeff 1 2 0.3 0.4\nrun 0\nwrite_restart pair.restart\n"
+                                "write_data pair.data pair ij"))
     runner.run("lmp_bedload", first)
     second = tmp_path / "in.second"
     second.write_text("read_restart pair.restart\ncomm_modify vel yes\nrun 0\n"
@@ -409,26 +364,12 @@ def test_collision_statistics_counts_and_height_pdf(grains):
 def test_three_dimensional_oblique_collision():
     """3d: the vector form holds with out-of-plane components; momentum and the
     restitution ratios along and across the normal."""
-    lmp = bedload.lammps(cmdargs=["-log", "none", "-screen", "none", "-nocite"])
-    lmp.commands_string("""units cgs
-boundary p p p
-atom_style sphere
-atom_modify map array
-comm_modify vel yes
-neigh_modify delay 0 every 1 check yes
-region box block 0 20 0 20 0 20
-create_box 1 box
-create_atoms 1 single 5.0 10.0 10.0
-create_atoms 1 single 8.0 10.2 10.15
-set type 1 diameter 0.5
-set type 1 density 2.6
-set atom 1 vx 12 vy 1 vz -0.5
-set atom 2 vx -8 vy -1 vz 0.5
-pair_style bedload/restitution
-pair_coeff * * 0.6 0.7
-fix fluid all bedload/drag fluid 1.0 0.01 drag off addedmass 0
-timestep 1e-3
-run 0 post no""")
+    lmp = instance()
+    lmp.commands_string(script(
+        "pair_style bedload/restitution", "pair_coeff * * 0.6 0.7",
+        f"fix fluid all bedload/drag {FLUID} drag off addedmass 0", "timestep 1e-3",
+        "run 0 post no", grains=[(5.0, 10.0, 10.0, 12, 1, -0.5), (8.0, 10.2, 10.15, -8, -1, 0.5)],
+        box=(0, 20, 0, 20, 0, 20), dimension=3, ghost_velocities=True))
     x0 = np.array(lmp.numpy.extract_atom("x")[:2])
     v0 = np.array(lmp.numpy.extract_atom("v")[:2])
     lmp.command("run 300 post no")

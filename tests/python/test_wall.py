@@ -8,14 +8,15 @@ import os
 import numpy as np
 import pytest
 
-import bedload
 from bedload import runner
+from bedload.bed import BedPlane, BedRow
 from bedload.dump import read_frames
 from bedload.events import read_wall_events
-from conftest import LammpsScene, closing_factory, expect_lammps_error, sorted_by_id
+from conftest import closing_factory, expect_lammps_error
+from scenes import D, G, NU, RHO, SIGMA_REL, LammpsScene, instance, script, sorted_by_id
 
-D = 0.5
-G_EFF = 980.0 * (2.6 - 1.0) / (2.6 + 0.5)    # submerged weight over inertial mass (cm/s^2)
+# submerged weight over inertial mass (cm/s^2), with fix bedload/drag's added mass C_M = 0.5
+G_EFF = G * (SIGMA_REL - 1.0) / (SIGMA_REL + 0.5)
 
 RTOL_EXACT = 1e-12      # straight-line motion: contacts and rebounds are exact
 RTOL_HOPS = 1e-4        # hop statistics under gravity against the closed form at dt = 1e-4 s
@@ -27,23 +28,12 @@ class Bed(LammpsScene):
     def __init__(self, tmp_path, wall, grains, drag="weight 980 0 -1 0", dt=1e-3,
                  length=10.0, height=20.0, events=True):
         self.events_path = tmp_path / "events.txt"
-        self.lmp = bedload.lammps(cmdargs=["-log", "none", "-screen", "none", "-nocite"])
-        commands = ["units cgs", "dimension 2", "boundary p f p", "atom_style sphere",
-                    "neigh_modify delay 0 every 1 check yes",
-                    "atom_modify map array",
-                    f"region box block 0 {length} -1 {height} -0.25 0.25", "create_box 1 box",
-                    "neigh_modify delay 0 every 1 check yes"]
-        for x, y, *_ in grains:
-            commands.append(f"create_atoms 1 single {x} {y} 0")
-        commands += [f"set type 1 diameter {D}", "set type 1 density 2.6"]
-        for i, g in enumerate(grains):
-            if len(g) > 2:
-                commands.append(f"set atom {i + 1} vx {g[2]} vy {g[3]}")
-        commands += [f"fix fluid all bedload/drag fluid 1.0 0.01 {drag}",
-                     f"fix bed all bedload/wall {wall}"
-                     + (f" events {self.events_path} 1" if events else ""),
-                     "fix 2d all enforce2d", f"timestep {dt}", "run 0 post no"]
-        self.lmp.commands_string("\n".join(commands))
+        super().__init__(script(
+            f"fix fluid all bedload/drag fluid {RHO} {NU} {drag}",
+            f"fix bed all bedload/wall {wall}"
+            + (f" events {self.events_path} 1" if events else ""),
+            "fix 2d all enforce2d", f"timestep {dt}", "run 0 post no",
+            grains=grains, box=(0, length, -1, height), boundary="p f p"))
 
     def vector(self, index):
         return self.lmp.extract_fix("bed", 0, 1, index)
@@ -89,7 +79,7 @@ def rebound_matrix(alpha, e, f):
 def test_contact_at_known_angle_rebounds_as_matrix_of_eq3(bed, offset):
     """A grain falls straight onto the bed grain at x = 2.25 with a horizontal offset:
     the contact normal is known, so the rebound must be Xi_0(alpha) v_in."""
-    centre = 2.25          # bed grain centres at 0.25 + 0.5 k
+    centre = float(BedRow.regular(10.0, D).centre(4)[0])    # bed grain centres d/2 + k d
     v_in = np.array([0.0, -50.0])
     b = bed(free(0.7, 0.4, "regular"), [(centre + offset, 3.0, *v_in)], drag="drag off")
     b.run(150)
@@ -111,8 +101,9 @@ def test_contact_point_and_time_equal_linear_motion(bed):
     t, xc, yc = contacts["time"][0], contacts["x"][0], contacts["y"][0]
     # exact: first t with |(x0 + u t, y0 + v t) - c_k| = d over the bed grains
     best = None
+    row = BedRow.regular(10.0, D)
     for k in range(20):
-        c = np.array([0.25 + 0.5 * k, 0.0])
+        c = np.array(row.centre(k), dtype=float)
         p0, w = np.array([x0, y0]) - c, np.array([u, v])
         a, bb, cc = w @ w, p0 @ w, p0 @ p0 - D * D
         disc = bb * bb - a * cc
@@ -137,12 +128,9 @@ def test_kinetic_energy_never_increases_at_contacts(bed):
 
 
 def surface_height(x, style):
-    if style == "flat":
-        return np.full_like(x, D / 2)
-    centres = 0.25 + 0.5 * np.arange(-2, 44)
-    dx = np.abs(x[:, None] - centres[None, :])
-    h = np.where(dx < D, np.sqrt(np.maximum(D * D - dx * dx, 0.0)), -np.inf)
-    return h.max(axis=1)
+    """Centre height of a grain of diameter D resting on the bed of the 10 cm box at x."""
+    bed = BedPlane() if style == "flat" else BedRow.regular(10.0, D)
+    return bed.surface(x, D / 2)
 
 
 @pytest.mark.parametrize("style", ["flat", "regular"])
@@ -168,9 +156,12 @@ def test_dropped_grain_comes_to_rest_and_stays(bed, style):
     assert np.all(v == 0.0)
     # bounded: a handful of bounces, not infinitely many
     assert b.vector(0) < 30
+    # where bedload.bed puts a grain touching the bed
+    assert rest_y == pytest.approx(float(surface_height(np.array([rest_x]), style)[0]), rel=1e-9)
     if style == "regular":    # in the pocket between two bed grains
         assert rest_y == pytest.approx(math.sqrt(0.75) * D, rel=1e-9)
-        assert (rest_x - 0.25) / 0.5 % 1.0 == pytest.approx(0.5, abs=1e-9)
+        origin = BedRow.regular(10.0, D).origin    # bed grain k at origin + k d
+        assert (rest_x - origin) / D % 1.0 == pytest.approx(0.5, abs=1e-9)
 
 
 @pytest.mark.parametrize("ustar,regime", [(4.0, "rest"), (5.0, "rolls"), (9.4, "saltates")])
@@ -253,16 +244,9 @@ def test_histograms_are_normalised_densities(bed):
 # ---------------------------------------------------------------------------
 # Scripts through the runners: random bed, MPI ranks, restart, bad input, example
 
-RANDOM = """units cgs
-dimension 2
-boundary p f p
-atom_style sphere
-neigh_modify delay 0 every 1 check yes
-region box block 0 1000 -2 5 -0.25 0.25
-create_box 1 box
-fix bed all bedload/wall random 4242 diameter 0.5 restitution 0.55 0.4 rest 0.1 bedfile bed.txt
-run 0
-"""
+RANDOM = script(f"fix bed all bedload/wall random 4242 diameter {D} restitution 0.55 0.4 rest 0.1 "
+                "bedfile bed.txt", "run 0", box=(0, 1000, -2, 5), boundary="p f p",
+                atom_map=False, material=False)
 
 
 def test_random_bed_reproducible_identical_across_ranks_with_sigma_d_over_3(tmp_path):
@@ -286,20 +270,23 @@ def test_random_bed_reproducible_identical_across_ranks_with_sigma_d_over_3(tmp_
     assert not np.array_equal(np.loadtxt(other / "bed.txt")[:, 2], heights[0])
 
 
-MANY = """variable nsteps index 2000
-units cgs
-dimension 2
-boundary p f p
-atom_style sphere
-neigh_modify delay 0 every 1 check yes
-atom_modify map array
-comm_modify cutoff 1.0
-region box block 0 20 -1 10 -0.25 0.25
-create_box 1 box
-create_atoms 1 single 0.3 1.0 0
-""" + "".join(f"create_atoms 1 single {0.4 + 0.5 * i:.2f} {1.0 + 0.13 * (i % 7):.2f} 0\n"
-              for i in range(1, 39)) + """set type 1 diameter 0.5
-set type 1 density 2.6
+def test_the_python_bed_is_the_bed_of_the_fix(tmp_path):
+    """bedload.bed, the bed of the pipeline and of these tests, against the bed grain centres
+    fix bedload/wall writes (bedfile): the regular row, and a random one with its heights."""
+    for style in ("regular", "random 4242"):
+        folder = tmp_path / style.split()[0]
+        folder.mkdir()
+        (folder / "in.bed").write_text(RANDOM.replace("random 4242", style))
+        runner.run("lmp_bedload", folder / "in.bed")
+        written = np.loadtxt(folder / "bed.txt")
+        row = BedRow.regular(1000, D) if style == "regular" else BedRow(D, written[:, 2])
+        assert row.count == len(written) == 2000
+        x, y = row.centre(written[:, 0].astype(int))
+        np.testing.assert_array_equal(x, written[:, 1])
+        np.testing.assert_array_equal(y, written[:, 2])
+
+
+MANY = script("""\
 fix fluid all bedload/drag fluid 1.0 0.01 weight 980 0 -1 0 flow log 13.6 0.4 0.5 0.0
 fix bed all bedload/wall random 77 diameter 0.5 restitution 0.55 0.4 events events.txt 500
 fix 2d all enforce2d
@@ -309,7 +296,9 @@ thermo_style custom step f_bed[1] f_bed[2] f_bed[9] f_bed[10] f_bed[12]
 run ${nsteps}
 write_dump all custom final.dump id x y vx vy ix f_bed[1] f_bed[2] f_bed[3] &
     modify sort id format float %.17g
-"""
+""", grains=[("0.3", "1.0")] + [(f"{0.4 + 0.5 * i:.2f}", f"{1.0 + 0.13 * (i % 7):.2f}")
+                                for i in range(1, 39)],
+    box=(0, 20, -1, 10), boundary="p f p", comm_cutoff=1.0, prelude="variable nsteps index 2000")
 
 
 def run_many(tmp_path, name, nprocs=1, text=MANY, which="lmp_bedload"):
@@ -364,17 +353,15 @@ def test_restart_keeps_hop_state_and_statistics(tmp_path):
                                  if line.startswith("TOTALS")]
 
 
-WALL_HEADER = """units cgs
-dimension {dim}
-boundary p f p
-atom_style sphere
-neigh_modify delay 0 every 1 check yes
-region box block 0 10 -1 10 -0.25 0.25
-create_box 1 box
-create_atoms 1 single 5 5 0
-set type 1 diameter 0.5
-set type 1 density 2.6
-"""
+def wall_scene(*body, dimension=2):
+    """One grain in a 10 cm box over the bed, then `body`; 3d: the box 10 cm deep."""
+    if dimension == 3:
+        return script(*body, grains=[(5, 5, 0)], box=(0, 10, -1, 10, 0, 10), dimension=3,
+                      boundary="p f p", atom_map=False)
+    return script(*body, grains=[(5, 5)], box=(0, 10, -1, 10), boundary="p f p",
+                  atom_map=False)
+
+
 W = "fix bed all bedload/wall"
 RW = "restitution 0.7 0.4 rest 0.1"
 WALL_BAD = [
@@ -409,33 +396,23 @@ WALL_BAD = [
 def test_wall_bad_input_is_a_clear_error(tmp_path, lammps_runner, case):
     _, body, fragment = case
     path = tmp_path / "in.bad"
-    path.write_text(WALL_HEADER.format(dim=2) + body + "\nrun 0\n")
+    path.write_text(wall_scene(body, "run 0"))
     expect_lammps_error(lammps_runner, path, fragment)
 
 
 def test_wall_2d_only_bed_in_3d_is_an_error(tmp_path, lammps_runner):
     path = tmp_path / "in.bad"
-    path.write_text(WALL_HEADER.format(dim=3).replace("-0.25 0.25", "0 10")
-                    + f"{W} regular diameter 0.5 {RW}\nrun 0\n")
+    path.write_text(wall_scene(f"{W} regular diameter 0.5 {RW}", "run 0", dimension=3))
     expect_lammps_error(lammps_runner, path, "is 2d only")
 
 
 def test_flat_bed_works_in_3d(bed, tmp_path):
-    lmp = bedload.lammps(cmdargs=["-log", "none", "-screen", "none", "-nocite"])
-    lmp.commands_string("""units cgs
-boundary p f p
-atom_style sphere
-neigh_modify delay 0 every 1 check yes
-region box block 0 10 -1 10 0 10
-create_box 1 box
-create_atoms 1 single 5 3 5
-set type 1 diameter 0.5
-set type 1 density 2.6
-velocity all set 10 0 5
-fix fluid all bedload/drag fluid 1.0 0.01 weight 980 0 -1 0
-fix bed all bedload/wall flat plane 0.0 restitution 0.7 0.4
-timestep 1e-3
-run 3000 post no""")
+    lmp = instance()
+    lmp.commands_string(script(
+        "velocity all set 10 0 5", f"fix fluid all bedload/drag fluid {RHO} {NU} weight 980 0 -1 0",
+        "fix bed all bedload/wall flat plane 0.0 restitution 0.7 0.4", "timestep 1e-3",
+        "run 3000 post no", grains=[(5, 3, 5)], box=(0, 10, -1, 10, 0, 10), dimension=3,
+        boundary="p f p", atom_map=False))
     x = np.array(lmp.numpy.extract_atom("x")[:1])
     assert x[0, 1] == pytest.approx(0.25, abs=1e-12)
     lmp.close()
