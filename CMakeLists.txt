@@ -36,6 +36,10 @@ foreach(old BEDLOAD_PLUGIN_LAMMPS_SOURCE BEDLOAD_LAMMPS_SOURCE)
     set(LAMMPS_SOURCE_DIR "${${old}}")
   endif()
 endforeach()
+# else the environment (the presets of CMakePresets.json rely on it); kept in the cache
+if(NOT LAMMPS_SOURCE_DIR AND NOT "$ENV{LAMMPS_SOURCE_DIR}" STREQUAL "")
+  set_property(CACHE LAMMPS_SOURCE_DIR PROPERTY VALUE "$ENV{LAMMPS_SOURCE_DIR}")
+endif()
 # must match the LAMMPS the plugin is loaded into (its -DLAMMPS_SIZES)
 set(LAMMPS_SIZES smallbig CACHE STRING "LAMMPS integer sizes: smallbig, bigbig or smallsmall")
 set(lammps_sizes_values smallbig bigbig smallsmall)
@@ -89,7 +93,8 @@ bedload_headers_dir(bedload_lammps_src)
 if(bedload_lammps_src STREQUAL "")
   message(FATAL_ERROR "No LAMMPS headers: set -DLAMMPS_SOURCE_DIR=<LAMMPS source tree> "
     "(the tree your LAMMPS was built from; on Debian, scripts/lammps-source.sh fetches the one "
-    "that matches liblammps), or install a LAMMPS whose installed headers include "
+    "that matches liblammps; the presets of CMakePresets.json read the environment variable "
+    "LAMMPS_SOURCE_DIR), or install a LAMMPS whose installed headers include "
     "${bedload_lammps_headers}")
 endif()
 if(EXISTS "${bedload_lammps_src}/version.h")

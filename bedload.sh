@@ -12,15 +12,17 @@
 #                        quick main job again on LAMMPS 4Feb2025 (LAMMPS builds are cached
 #                        outside the clone: scripts/build-lammps.sh)
 #   ./bedload.sh build   dependencies and build only
+#   ./bedload.sh lint    the lint step (scripts/lint.sh: clang-format, clang-tidy, cppcheck,
+#                        commit subjects) on the build in build/, built first if needed
 set -euo pipefail
 repo=$(cd "$(dirname "$0")" && pwd)
 build="$repo/build"
 python=/usr/bin/python3
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMP_NUM_THREADS=1
 
-build_package() {
+build_package() {    # $1: --lint for the lint step's tools too
   local lammps_source
-  lammps_source=$("$repo/scripts/install-deps.sh")
+  lammps_source=$("$repo/scripts/install-deps.sh" "$@")
   cmake -S "$repo" -B "$build" -DCMAKE_BUILD_TYPE=Release -DLAMMPS_SOURCE_DIR="$lammps_source" \
     >"$build.configure.log" 2>&1 || { cat "$build.configure.log"; exit 1; }
   cmake --build "$build" -j "$(nproc)" >"$build.build.log" 2>&1 ||
@@ -102,5 +104,6 @@ case "${1:-}" in
   run) shift; run_main_job "$@" ;;
   test) shift; run_tests "$@" ;;
   build) build_package; echo "built: $build/lmp_bedload $build/libbedload.so $build/bedloadplugin.so" ;;
-  *) echo "usage: $0 run [--quick] [pipeline options] | test [pytest args] | build" >&2; exit 2 ;;
+  lint) build_package --lint; exec "$repo/scripts/lint.sh" "$build" ;;
+  *) echo "usage: $0 run [--quick] [pipeline options] | test [pytest args] | build | lint" >&2; exit 2 ;;
 esac

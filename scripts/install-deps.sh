@@ -6,6 +6,9 @@
 # apt-get runs only when a package is missing, as root or through sudo; nothing is written
 # to /etc/apt. On a system without apt, or without the right to install, it says what is
 # missing: build against your own LAMMPS instead (README, "Build against your own LAMMPS").
+#
+#   scripts/install-deps.sh          what the build, the main job and the tests need
+#   scripts/install-deps.sh --lint   and the lint step's tools (scripts/lint.sh)
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 # shellcheck source=scripts/lib.sh
@@ -15,6 +18,11 @@ packages=(lammps liblammps-dev python3-lammps libeigen3-dev openmpi-bin libopenm
   cmake g++ make libgtest-dev python3-numpy python3-scipy python3-matplotlib python3-pytest
   python3-pytest-timeout python3-mpi4py python3-setuptools python3-venv python3-pip python3-wheel python3-tqdm
   dpkg-dev xz-utils)
+case "${1:-}" in
+  "") ;;
+  --lint) packages+=(clang-format clang-tidy cppcheck git) ;;
+  *) die "usage: $0 [--lint]" ;;
+esac
 
 command -v dpkg-query >/dev/null ||
   die "not a Debian system (no dpkg-query). BEDLOAD needs: a LAMMPS with PLUGIN (or its source
