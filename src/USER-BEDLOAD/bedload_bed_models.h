@@ -48,7 +48,10 @@ struct BedFlat {
   static bool has_grains() { return false; }
   static bool random_heights() { return false; }
   static std::vector<double> heights(const BedSpec &) { return std::vector<double>(); }
-  static Geometry make(const BedSpec &spec, std::vector<double>) { return BedPlane(spec.plane); }
+  static Geometry make(const BedSpec &spec, const std::vector<double> & /*heights*/)
+  {
+    return BedPlane(spec.plane);
+  }
 };
 
 // The regular bed: a row of equal bed grains touching each other, centres on the plane.

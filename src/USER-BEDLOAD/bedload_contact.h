@@ -108,7 +108,7 @@ BEDLOAD_ALWAYS_INLINE Vec3 contact_impulse_step(SolveContact &c, const Vec3 &w, 
   const double gap = c.normal_target - w.dot(c.normal);    // > 0: approaching too fast
   residual = c.normal_impulse > 0.0 ? std::fabs(gap) : std::max(gap, 0.0);
   const double updated = std::max(0.0, c.normal_impulse + c.split_mass * gap);
-  const Vec3 impulse = (updated - c.normal_impulse) * c.normal;
+  Vec3 impulse = (updated - c.normal_impulse) * c.normal;
   c.normal_impulse = updated;
   return impulse;
 }

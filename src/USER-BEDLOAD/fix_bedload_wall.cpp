@@ -946,7 +946,7 @@ std::string FixBedloadWall::write_events(const std::vector<double> &all)
   if ((block.empty() || fwrite(block.data(), 1, block.size(), events_fp) == block.size()) &&
       fflush(events_fp) == 0)
     return std::string();
-  const std::string problem =
+  std::string problem =
       fmt::format("fix bedload/wall: cannot write events file {}: {} (events of steps up to {} "
                   "are lost)",
                   events_path, utils::getsyserror(), update->ntimestep);

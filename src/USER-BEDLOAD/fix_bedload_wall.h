@@ -172,7 +172,7 @@ class FixBedloadWall : public FixBedloadPerAtom, public BEDLOAD::BedConstraint {
   BEDLOAD::UniformBins quantity_bins(int quantity) const;
   void reduce();
   void flush_events();
-  std::string write_events(const std::vector<double> &rows);
+  std::string write_events(const std::vector<double> &all);
   void buffer_event(const double *row);
   double unwrapped_x(int i, double x) const;
   double lammps_time(double time_on_clock) const;

@@ -93,7 +93,7 @@ PairBedloadRestitution::PairBedloadRestitution(LAMMPS *lmp) :
     best_tau(nullptr), best_partner(nullptr), best_index(nullptr), changed(nullptr),
     recompute(nullptr), nmax_work(0), total_collisions(0.0), frozen_groupbit(0),
     comm_mode(COMM_STATE), last_impulse_step(-1), solve_count(nullptr), v_before(nullptr),
-    contact_start(nullptr), run_missed(0.0), total_missed(0.0), total_unconverged(0.0),
+    contact_start(nullptr), solve_out{}, run_missed(0.0), total_missed(0.0), total_unconverged(0.0),
     total_fallbacks(0.0), missed_warned(false), bed(nullptr), observer(nullptr)
 {
   BEDLOAD::cite_model(lmp);
@@ -105,7 +105,6 @@ PairBedloadRestitution::PairBedloadRestitution(LAMMPS *lmp) :
   nextra = NOUT;
   pvector = new double[nextra];
   for (int k = 0; k < nextra; k++) pvector[k] = 0.0;
-  for (double &value : solve_out) value = 0.0;
 }
 
 PairBedloadRestitution::~PairBedloadRestitution()

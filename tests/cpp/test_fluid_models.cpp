@@ -52,6 +52,7 @@ std::string read(const std::string &keyword, const SubModelInfo &model,
 std::vector<std::string> names(const SubModelInfo *table, int count)
 {
   std::vector<std::string> found;
+  found.reserve(count);
   for (int k = 0; k < count; k++) found.emplace_back(table[k].name);
   return found;
 }
