@@ -38,11 +38,12 @@ constexpr double kRestartFormat = -2.0;
 /* ---------------------------------------------------------------------- */
 
 FixBedloadCollisions::FixBedloadCollisions(LAMMPS *lmp, int narg, char **arg) :
-    FixBedloadPerAtom(lmp, narg, arg, 1), nbins(50), ylo(0.0), yhi(0.0), range_set(false),
-    recorded(0.0), reduced_recorded(0.0), reduced_at(-1), events_every(100), events_fp(nullptr),
-    time_offset(0.0), restart_time(0.0), restart_step(-1)
+    FixBedloadPerAtom(lmp, narg, arg, 1), nbins(50), range_set(false), recorded(0.0),
+    reduced_recorded(0.0), reduced_at(-1), events_every(100), events_fp(nullptr), time_offset(0.0),
+    restart_time(0.0), restart_step(-1)
 {
   BEDLOAD::require_sphere_grains(lmp, kStyle);
+  double ylo = 0.0, yhi = 0.0;    // the histogram's range of heights
   bool events_given = false;
   int iarg = 3;
   while (iarg < narg) {
@@ -223,8 +224,7 @@ void FixBedloadCollisions::record(int a, int b, double tau, const Vec3 &n, const
   for (int k = 0; k < 3; k++)
     if (domain->periodicity[k])
       point[k] -= std::floor((point[k] - domain->boxlo[k]) / domain->prd[k]) * domain->prd[k];
-  recorded += 1.0;
-  bins.add(histogram.data(), point[1]);
+  record_point(point);
   if (events_path.empty()) return;
   const double time =
       time_offset + update->atime + (update->ntimestep - 1 - update->atimestep + tau) * update->dt;

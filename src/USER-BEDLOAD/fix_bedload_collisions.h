@@ -52,9 +52,8 @@ class FixBedloadCollisions : public FixBedloadPerAtom, public BEDLOAD::Collision
 
  private:
   int nbins;
-  double ylo, yhi;
   bool range_set;
-  BEDLOAD::UniformBins bins;    // [ylo, yhi) in nbins
+  BEDLOAD::UniformBins bins;    // heights [ylo, yhi) of keyword 'histogram' in nbins
   std::vector<double> histogram, reduced_histogram;
   double recorded, reduced_recorded;
   bigint reduced_at;
