@@ -11,6 +11,7 @@
 #include "atom.h"
 #include "bedload_args.h"
 #include "bedload_common.h"
+#include "bedload_drag_lanes.h"
 #include "bedload_interfaces.h"
 #include "citeme.h"
 #include "comm.h"
@@ -641,34 +642,69 @@ BEDLOAD_ALWAYS_INLINE FixBedloadDrag::GrainTerms FixBedloadDrag::grain_terms(int
 }
 
 /* ----------------------------------------------------------------------
+   the next block of the group's grains from grain i on (at most kDragLanes; i moves
+   past them): diameter, 1/(m + C_M rho V), the acceleration from every force but drag,
+   the velocity and the flow flow_at(i) into `lanes`, the indices into `index`; their
+   submerged weights are added to weight_sum. Returns how many.
+------------------------------------------------------------------------- */
+
+template <bool WEIGHT, class FlowAt>
+BEDLOAD_ALWAYS_INLINE int FixBedloadDrag::gather_block(int &i, int nlocal,
+                                                       BEDLOAD::DragLanes &lanes, int *index,
+                                                       FlowAt flow_at, Vec3 &weight_sum) const
+{
+  const int *mask = atom->mask;
+  double **v = atom->v;
+  int n = 0;
+  for (; i < nlocal && n < BEDLOAD::kDragLanes; i++) {
+    if (!(mask[i] & groupbit)) continue;
+    const GrainTerms grain = grain_terms<WEIGHT>(i);
+    if (WEIGHT) weight_sum += grain.weight;
+    const Vec3 flow = flow_at(i);
+    lanes.diameter[n] = grain.diameter;
+    lanes.inv_inertia[n] = grain.inv_inertia;
+    for (int k = 0; k < 3; k++) {
+      lanes.accel[k][n] = grain.accel[k];
+      lanes.u[k][n] = v[i][k];
+      lanes.flow[k][n] = flow[k];
+    }
+    index[n++] = i;
+  }
+  return n;
+}
+
+/* ----------------------------------------------------------------------
    first half of the step: with the forces f(t) of the other styles and the drag
    frozen at the start of the step, the exact solution of Eq. 1 gives the new
-   position after dt and the velocity after dt/2
+   position after dt and the velocity after dt/2. Grains go through in blocks of
+   kDragLanes (bedload_drag_lanes.h: the same arithmetic, overlapped).
 ------------------------------------------------------------------------- */
 
 template <class Flow, class Law, bool WEIGHT> void FixBedloadDrag::first_half()
 {
   double **x = atom->x;
   double **v = atom->v;
-  const int *mask = atom->mask;
   const int nlocal = (igroup == atom->firstgroup) ? atom->nfirst : atom->nlocal;
   const Flow profile = model<Flow>();
   const Law law = model<Law>();
+  BEDLOAD::DragLanes lanes;
+  int index[BEDLOAD::kDragLanes];
 
-  for (int i = 0; i < nlocal; i++) {
-    if (!(mask[i] & groupbit)) continue;
-    const GrainTerms grain = grain_terms<WEIGHT>(i);
+  Vec3 weight_sum = Vec3::Zero();    // the second half sums the weight
+  const auto flow_at = [&](int j) {
+    return start_flow_velocity(profile, j);
+  };
 
-    const Vec3 u0(v[i][0], v[i][1], v[i][2]);
-    const Vec3 flow = start_flow_velocity(profile, i);
-    double lambda = 0.0;
-    if (drags<Law>()) lambda = law.beta((flow - u0).norm(), grain.diameter) * grain.inv_inertia;
-
-    Vec3 dx, uh;
-    BEDLOAD::relaxed_first_half(u0, grain.accel, flow, lambda, dtv, dx, uh);
-    for (int k = 0; k < 3; k++) {
-      x[i][k] += dx[k];
-      v[i][k] = uh[k];
+  int i = 0;
+  while (i < nlocal) {
+    const int n = gather_block<WEIGHT>(i, nlocal, lanes, index, flow_at, weight_sum);
+    BEDLOAD::first_half_lanes<drags<Law>()>(lanes, law, dtv, n);
+    for (int l = 0; l < n; l++) {
+      const int j = index[l];
+      for (int k = 0; k < 3; k++) {
+        x[j][k] += lanes.dx[k][l];
+        v[j][k] = lanes.u[k][l];
+      }
     }
   }
 }
@@ -683,42 +719,35 @@ template <class Flow, class Law, bool WEIGHT> void FixBedloadDrag::second_half()
 {
   double **x = atom->x;
   double **v = atom->v;
-  const int *mask = atom->mask;
   const int nlocal = (igroup == atom->firstgroup) ? atom->nfirst : atom->nlocal;
   if (atom->nmax > nmax_state) grow_arrays(atom->nmax);
   const Flow profile = model<Flow>();
   const Law law = model<Law>();
+  BEDLOAD::DragLanes lanes;
+  int index[BEDLOAD::kDragLanes];
 
   Vec3 drag_sum = Vec3::Zero();
   Vec3 weight_sum = Vec3::Zero();
 
-  for (int i = 0; i < nlocal; i++) {
-    if (!(mask[i] & groupbit)) continue;
-    const GrainTerms grain = grain_terms<WEIGHT>(i);
-    const double diameter = grain.diameter;
-    if (WEIGHT) weight_sum += grain.weight;
+  const auto flow_at = [&](int j) {
+    return flow_velocity(profile, j);
+  };
 
-    const Vec3 uh(v[i][0], v[i][1], v[i][2]);
-    const Vec3 flow = flow_velocity(profile, i);
-    Vec3 u1;
-    double beta = 0.0;
-    if (drags<Law>()) {
-      beta = law.beta((flow - uh).norm(), diameter);
-      const Vec3 predicted =
-          BEDLOAD::relaxed_velocity(uh, grain.accel, flow, beta * grain.inv_inertia, dtf);
-      beta = law.beta((flow - predicted).norm(), diameter);
-      u1 = BEDLOAD::relaxed_velocity(uh, grain.accel, flow, beta * grain.inv_inertia, dtf);
-    } else {
-      u1 = uh + dtf * grain.accel;
+  int i = 0;
+  while (i < nlocal) {
+    const int n = gather_block<WEIGHT>(i, nlocal, lanes, index, flow_at, weight_sum);
+    BEDLOAD::second_half_lanes<drags<Law>()>(lanes, law, dtf, n);
+    for (int l = 0; l < n; l++) {
+      const int j = index[l];
+      double *state = fluid_state[j];
+      for (int k = 0; k < 3; k++) {
+        v[j][k] = lanes.u[k][l];
+        state[k] = lanes.flow[k][l];
+        if (drags<Law>()) drag_sum[k] += lanes.beta[l] * (lanes.flow[k][l] - lanes.u[k][l]);
+      }
+      state[3] = BEDLOAD::particle_reynolds(lanes.slip_speed[l], lanes.diameter[l], nu_fluid);
+      flow_height[j] = x[j][axes.vertical];
     }
-    for (int k = 0; k < 3; k++) v[i][k] = u1[k];
-
-    const Vec3 slip = flow - u1;
-    if (drags<Law>()) drag_sum += beta * slip;
-    double *state = fluid_state[i];
-    for (int k = 0; k < 3; k++) state[k] = flow[k];
-    state[3] = BEDLOAD::particle_reynolds(slip.norm(), diameter, nu_fluid);
-    flow_height[i] = x[i][axes.vertical];
   }
 
   for (int k = 0; k < 3; k++) {

@@ -15,6 +15,7 @@ FixStyle(bedload/drag,FixBedloadDrag);
 
 #include "fix.h"
 
+#include "bedload_drag_lanes.h"
 #include "bedload_drag_law.h"
 #include "bedload_flow.h"
 #include "bedload_kernels.h"
@@ -133,6 +134,9 @@ class FixBedloadDrag : public Fix {
   template <class Flow> void select_law();
   template <class Flow, class Law> void select_loops();
   template <bool WEIGHT> GrainTerms grain_terms(int i) const;
+  template <bool WEIGHT, class FlowAt>
+  int gather_block(int &i, int nlocal, BEDLOAD::DragLanes &lanes, int *index, FlowAt flow_at,
+                   BEDLOAD::Vec3 &weight_sum) const;
   void check_grains();
   void find_flow_variables();
   void evaluate_flow_variables();
