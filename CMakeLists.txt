@@ -120,6 +120,13 @@ find_package(MPI REQUIRED COMPONENTS CXX)
 
 file(GLOB BEDLOAD_STYLE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/USER-BEDLOAD/*.cpp)
 set(BEDLOAD_WARNINGS -Wall -Wextra -Wno-unused-parameter)
+# No errno from the math functions (the styles never read it): so the compiler vectorizes
+# sqrt in the loops over grains (bedload_drag_lanes.h). Results are the same: only errno
+# is not set. A LAMMPS built with the styles in-tree uses its own flags.
+set(BEDLOAD_CXX_OPTIONS ${BEDLOAD_WARNINGS})
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  list(APPEND BEDLOAD_CXX_OPTIONS -fno-math-errno)
+endif()
 
 # lmp_bedload's start-up hooks (src/loaders/bedload_hooks.cpp) know 29Sep2021's liblammps only
 if(LAMMPS_FOUND AND NOT lammps_version STREQUAL "20210929")
@@ -140,11 +147,11 @@ if(LAMMPS_FOUND)
   # the installed headers first; the ones Debian leaves out from the matching source
   target_include_directories(bedload SYSTEM AFTER PUBLIC ${bedload_lammps_src})
   target_compile_definitions(bedload PUBLIC BEDLOAD_LAMMPS_VERSION=${lammps_version})
-  target_compile_options(bedload PRIVATE ${BEDLOAD_WARNINGS})
+  target_compile_options(bedload PRIVATE ${BEDLOAD_CXX_OPTIONS})
   target_link_libraries(bedload PUBLIC LAMMPS::lammps MPI::MPI_CXX Eigen3::Eigen)
 
   add_executable(lmp_bedload src/loaders/lmp_bedload.cpp)
-  target_compile_options(lmp_bedload PRIVATE ${BEDLOAD_WARNINGS})
+  target_compile_options(lmp_bedload PRIVATE ${BEDLOAD_CXX_OPTIONS})
   # libbedload.so must come before liblammps.so in the load order (clear hook)
   target_link_libraries(lmp_bedload PRIVATE bedload)
   set_target_properties(lmp_bedload PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
@@ -163,7 +170,7 @@ if(BEDLOAD_WITH_PLUGIN)
     ${bedload_lammps_src})
   target_compile_definitions(bedloadplugin PRIVATE ${lammps_sizes_define}
     BEDLOAD_LAMMPS_VERSION=${lammps_version})
-  target_compile_options(bedloadplugin PRIVATE ${BEDLOAD_WARNINGS})
+  target_compile_options(bedloadplugin PRIVATE ${BEDLOAD_CXX_OPTIONS})
   # the LAMMPS symbols come from the executable that loads the plugin
   target_link_libraries(bedloadplugin PRIVATE Eigen3::Eigen MPI::MPI_CXX)
   # LAMMPS (since 2022) loads every *plugin.so in the folders of LAMMPS_PLUGIN_PATH at start
@@ -183,7 +190,7 @@ if(GTest_FOUND AND NOT BEDLOAD_WITH_TESTS STREQUAL "OFF")
                             tests/cpp/test_convergence.cpp tests/cpp/test_text.cpp
                             tests/cpp/test_drag_lanes.cpp)
   target_include_directories(test_kernels PRIVATE src/USER-BEDLOAD)
-  target_compile_options(test_kernels PRIVATE ${BEDLOAD_WARNINGS})
+  target_compile_options(test_kernels PRIVATE ${BEDLOAD_CXX_OPTIONS})
   target_link_libraries(test_kernels PRIVATE GTest::gtest_main Eigen3::Eigen)
   include(GoogleTest)
   gtest_discover_tests(test_kernels)

@@ -26,13 +26,16 @@ namespace BEDLOAD {
 
 constexpr int kDragLanes = 8;    // grains per block: enough independent chains to overlap
 
-// One block of grains. Inputs: diameter, inv_inertia (1/(m + C_M rho V)), accel (every
-// force but drag over the inertial mass), u (velocity at the start of the half step),
-// flow (at the grain centre). The half steps write their results next to them.
+// One block of grains. Inputs: diameter, mass, accel (first the force of the other
+// styles; inertia_lanes() makes it the acceleration from every force but drag, and
+// fills inv_inertia, 1/(m + C_M rho V), and weight), u (velocity at the start of the half
+// step), flow (at the grain centre). The half steps write their results next to them.
 struct DragLanes {
   double diameter[kDragLanes];
+  double mass[kDragLanes];
   double inv_inertia[kDragLanes];
   double accel[3][kDragLanes];
+  double weight[3][kDragLanes];    // submerged weight (force), with WEIGHT only
   double u[3][kDragLanes];
   double flow[3][kDragLanes];
   // first half: displacement over h, velocity after h/2 (in u)
@@ -42,6 +45,27 @@ struct DragLanes {
   double beta[kDragLanes];
   double slip_speed[kDragLanes];
 };
+
+// The per-grain terms of Eq. 1 for lanes [0, n), as the grain-by-grain loops had them:
+// 1/(m + C_M rho V), with WEIGHT the submerged weight (m - rho V) g, and the acceleration
+// (f + weight) / (m + C_M rho V) in place of the force f
+template <bool WEIGHT>
+BEDLOAD_ALWAYS_INLINE void inertia_lanes(DragLanes &g, const FluidInertia &fluid,
+                                         const Vec3 &weight_accel, int n)
+{
+  for (int l = 0; l < n; l++) {
+    const double d = g.diameter[l];
+    g.inv_inertia[l] = 1.0 / inertial_mass(g.mass[l], d, fluid);
+    const double submerged = WEIGHT ? submerged_mass(g.mass[l], d, fluid) : 0.0;
+    for (int k = 0; k < 3; k++) {
+      if (WEIGHT) {
+        g.weight[k][l] = submerged * weight_accel[k];
+        g.accel[k][l] += g.weight[k][l];
+      }
+      g.accel[k][l] *= g.inv_inertia[l];
+    }
+  }
+}
 
 // The series of phi1 (bedload_kernels.h), for the lanes below its threshold.
 BEDLOAD_ALWAYS_INLINE double phi1_series(double z)

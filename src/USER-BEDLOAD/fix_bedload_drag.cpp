@@ -618,30 +618,6 @@ void FixBedloadDrag::check_constants()
 }
 
 /* ----------------------------------------------------------------------
-   per-grain terms of Eq. 1: 1/(m + C_M rho V), the submerged weight (m - rho V) g,
-   and the acceleration from every force but drag (other styles' f plus weight)
-------------------------------------------------------------------------- */
-
-template <bool WEIGHT>
-BEDLOAD_ALWAYS_INLINE FixBedloadDrag::GrainTerms FixBedloadDrag::grain_terms(int i) const
-{
-  GrainTerms grain;
-  const double mass = atom->rmass[i];
-  grain.diameter = 2.0 * atom->radius[i];
-  grain.inv_inertia = 1.0 / BEDLOAD::inertial_mass(mass, grain.diameter, fluid);
-  const double *force = atom->f[i];
-  grain.accel = Vec3(force[0], force[1], force[2]);
-  if (WEIGHT) {
-    grain.weight = BEDLOAD::submerged_mass(mass, grain.diameter, fluid) * weight_accel;
-    grain.accel += grain.weight;
-  } else {
-    grain.weight.setZero();
-  }
-  grain.accel *= grain.inv_inertia;
-  return grain;
-}
-
-/* ----------------------------------------------------------------------
    the next block of the group's grains from grain i on (at most kDragLanes; i moves
    past them): diameter, 1/(m + C_M rho V), the acceleration from every force but drag,
    the velocity and the flow flow_at(i) into `lanes`, the indices into `index`; their
@@ -654,22 +630,25 @@ BEDLOAD_ALWAYS_INLINE int FixBedloadDrag::gather_block(int &i, int nlocal,
                                                        FlowAt flow_at, Vec3 &weight_sum) const
 {
   const int *mask = atom->mask;
-  double **v = atom->v;
+  const double *rmass = atom->rmass, *radius = atom->radius;
+  double **v = atom->v, **f = atom->f;
   int n = 0;
   for (; i < nlocal && n < BEDLOAD::kDragLanes; i++) {
     if (!(mask[i] & groupbit)) continue;
-    const GrainTerms grain = grain_terms<WEIGHT>(i);
-    if (WEIGHT) weight_sum += grain.weight;
     const Vec3 flow = flow_at(i);
-    lanes.diameter[n] = grain.diameter;
-    lanes.inv_inertia[n] = grain.inv_inertia;
+    lanes.diameter[n] = 2.0 * radius[i];
+    lanes.mass[n] = rmass[i];
     for (int k = 0; k < 3; k++) {
-      lanes.accel[k][n] = grain.accel[k];
+      lanes.accel[k][n] = f[i][k];
       lanes.u[k][n] = v[i][k];
       lanes.flow[k][n] = flow[k];
     }
     index[n++] = i;
   }
+  BEDLOAD::inertia_lanes<WEIGHT>(lanes, fluid, weight_accel, n);
+  if (WEIGHT)    // in grain order, as the sum always ran
+    for (int l = 0; l < n; l++)
+      for (int k = 0; k < 3; k++) weight_sum[k] += lanes.weight[k][l];
   return n;
 }
 
@@ -784,7 +763,7 @@ template <class Flow, class Law> void FixBedloadDrag::store_outputs()
       for (int k = 0; k < 3; k++) force_local[k] += drag[k];
     }
     if (weight_on) {
-      const Vec3 weight = grain_terms<true>(i).weight;
+      const Vec3 weight = BEDLOAD::submerged_mass(atom->rmass[i], diameter, fluid) * weight_accel;
       for (int k = 0; k < 3; k++) force_local[3 + k] += weight[k];
     }
     for (int k = 0; k < 3; k++) fluid_state[i][k] = flow[k];

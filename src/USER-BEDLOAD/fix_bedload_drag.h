@@ -109,13 +109,6 @@ class FixBedloadDrag : public Fix {
   void (FixBedloadDrag::*second_half_loop)();
   void (FixBedloadDrag::*store_outputs_loop)();
 
-  struct GrainTerms {
-    double diameter;         // length
-    double inv_inertia;      // 1 / (m + C_M rho V), 1/mass
-    BEDLOAD::Vec3 weight;    // submerged weight (force)
-    BEDLOAD::Vec3 accel;     // acceleration from every force but drag
-  };
-
   void parse_args(int narg, char **arg);
   int read_values(const std::string &keyword, const BEDLOAD::SubModelInfo &info, int first,
                   int narg, char **arg, BEDLOAD::CoeffValues &values);
@@ -133,7 +126,6 @@ class FixBedloadDrag : public Fix {
   void select_loops();
   template <class Flow> void select_law();
   template <class Flow, class Law> void select_loops();
-  template <bool WEIGHT> GrainTerms grain_terms(int i) const;
   template <bool WEIGHT, class FlowAt>
   int gather_block(int &i, int nlocal, BEDLOAD::DragLanes &lanes, int *index, FlowAt flow_at,
                    BEDLOAD::Vec3 &weight_sum) const;

@@ -150,3 +150,33 @@ TEST(DragLanes, Phi1LanesChooseSeriesOrExponentialAsPhi1)
   for (int l = 0; l < kDragLanes; l++)
     EXPECT_TRUE(same_bits(phi[l], BEDLOAD::phi1(z[l]))) << "z = " << z[l];
 }
+
+TEST(DragLanes, InertiaLanesGiveTheInertialMassAndSubmergedWeightOfEveryStyle)
+{
+  const BEDLOAD::FluidInertia fluid = BEDLOAD::fluid_inertia(1.0, 0.5, 980.0);
+  const Vec3 weight_accel(0.0, -980.0, 0.0);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> unit(0.1, 1.0);
+  DragLanes lanes;
+  Vec3 force[kDragLanes];
+  for (int l = 0; l < kDragLanes; l++) {
+    lanes.diameter[l] = unit(rng);
+    lanes.mass[l] = 2.65 * BEDLOAD::sphere_volume(lanes.diameter[l]) * unit(rng);
+    force[l] = Vec3(unit(rng), -unit(rng), 0.0);
+    for (int k = 0; k < 3; k++) lanes.accel[k][l] = force[l][k];
+  }
+  BEDLOAD::inertia_lanes<true>(lanes, fluid, weight_accel, kDragLanes);
+  for (int l = 0; l < kDragLanes; l++) {
+    const double d = lanes.diameter[l], m = lanes.mass[l];
+    const double inv = 1.0 / BEDLOAD::inertial_mass(m, d, fluid);
+    const Vec3 weight = BEDLOAD::submerged_mass(m, d, fluid) * weight_accel;
+    const Vec3 accel = (force[l] + weight) * inv;
+    EXPECT_TRUE(same_bits(lanes.inv_inertia[l], inv)) << "lane " << l;
+    for (int k = 0; k < 3; k++) {
+      EXPECT_TRUE(same_bits(lanes.weight[k][l], weight[k])) << "lane " << l;
+      EXPECT_TRUE(same_bits(lanes.accel[k][l], accel[k])) << "lane " << l;
+    }
+    // the weight is the submerged one: (m - rho V) g, less than m g by the buoyancy
+    EXPECT_NEAR(-weight[1], (m - fluid.rho * BEDLOAD::sphere_volume(d)) * 980.0, 1e-12 * m * 980.0);
+  }
+}
