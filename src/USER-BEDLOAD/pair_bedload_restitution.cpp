@@ -479,6 +479,133 @@ BEDLOAD_ALWAYS_INLINE bool PairBedloadRestitution::better(double tau, double par
   return best_partner[i] < 0.0 || partner < best_partner[i];
 }
 
+/* ----------------------------------------------------------------------
+   the event of the pair of grains i and j (local or ghost, in either order: the event
+   is computed with the lower atom ID first) for the bests of those of them asked for
+------------------------------------------------------------------------- */
+
+BEDLOAD_ALWAYS_INLINE void PairBedloadRestitution::consider_pair(int i, int j, bool for_i,
+                                                                 bool for_j, int &rest_seen)
+{
+  const tagint itag = atom->tag[i], jtag = atom->tag[j];
+  if (jtag == itag || (frozen(i) && frozen(j))) return;
+  const bool i_first = itag < jtag;
+  double tau;
+  Vec3 normal;
+  const EventKind kind = next_event(i_first ? i : j, i_first ? j : i, tau, normal);
+  if (kind == EVENT_NONE) return;
+  if (kind == EVENT_REST) {
+    rest_seen = 1;
+    return;
+  }
+  if (for_i && better(tau, static_cast<double>(jtag), i)) {
+    best_tau[i] = tau;
+    best_partner[i] = static_cast<double>(jtag);
+    best_index[i] = j;
+  }
+  if (for_j && better(tau, static_cast<double>(itag), j)) {
+    best_tau[j] = tau;
+    best_partner[j] = static_cast<double>(itag);
+    best_index[j] = i;
+  }
+}
+
+/* ----------------------------------------------------------------------
+   for every atom j (local or ghost), the local grains whose half list holds j
+   (reverse_list[reverse_start[j] .. reverse_start[j + 1])): with the half list,
+   every pair of a grain. Built when the neighbor list is.
+------------------------------------------------------------------------- */
+
+void PairBedloadRestitution::build_reverse_neighbors()
+{
+  const int nall = atom->nlocal + atom->nghost;
+  const int inum = list->inum;
+  const int *ilist = list->ilist;
+  const int *numneigh = list->numneigh;
+  int **firstneigh = list->firstneigh;
+  reverse_start.assign(static_cast<size_t>(nall) + 1, 0);
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    for (int jj = 0; jj < numneigh[i]; jj++) reverse_start[(firstneigh[i][jj] & NEIGHMASK) + 1]++;
+  }
+  for (int j = 0; j < nall; j++) reverse_start[j + 1] += reverse_start[j];
+  reverse_list.resize(reverse_start[nall]);
+  std::vector<int> fill(reverse_start.begin(), reverse_start.end() - 1);
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    for (int jj = 0; jj < numneigh[i]; jj++)
+      reverse_list[fill[firstneigh[i][jj] & NEIGHMASK]++] = i;
+  }
+}
+
+/* ----------------------------------------------------------------------
+   a round after the first: the bests of the local grains as a search over all
+   pairs would find them, from the pairs whose events changed. A pair's event
+   depends only on its two grains, so only pairs with a grain that the last
+   round changed (changed_local; ghosts: their flag from COMM_STATE) have new
+   events. A grain that changed, or whose best partner did, looks again over
+   all its pairs; any other keeps its best and takes a changed pair's event
+   where it is better (the least of (tau, partner ID) either way).
+------------------------------------------------------------------------- */
+
+void PairBedloadRestitution::find_changed_events(int &rest_seen)
+{
+  const int nlocal = atom->nlocal;
+  const int nall = nlocal + atom->nghost;
+  const int *numneigh = list->numneigh;
+  int **firstneigh = list->firstneigh;
+
+  changed_ghosts.clear();
+  for (int j = nlocal; j < nall; j++)
+    if (changed[j] != 0.0) changed_ghosts.push_back(j);
+
+  // the grains that look again: the changed ones, and those whose best partner changed
+  looking_again.clear();
+  for (const int c : changed_local) {
+    recompute[c] = 1;
+    looking_again.push_back(c);
+  }
+  const auto partner_changed = [&](int g, int c) {
+    if (g < nlocal && !recompute[g] && best_index[g] == c) {
+      recompute[g] = 1;
+      looking_again.push_back(g);
+    }
+  };
+  for (const std::vector<int> *changed_list : {&changed_local, &changed_ghosts})
+    for (const int c : *changed_list) {
+      if (c < nlocal)
+        for (int jj = 0; jj < numneigh[c]; jj++) partner_changed(firstneigh[c][jj] & NEIGHMASK, c);
+      for (int r = reverse_start[c]; r < reverse_start[c + 1]; r++)
+        partner_changed(reverse_list[r], c);
+    }
+  for (const int g : looking_again) {
+    best_tau[g] = kNoEvent;
+    best_partner[g] = -1.0;
+    best_index[g] = -1;
+  }
+
+  // every pair of a grain that looks again; its partner, if local and keeping its best,
+  // takes the event only if the pair changed
+  for (const int g : looking_again) {
+    const bool g_changed = changed[g] != 0.0;
+    for (int jj = 0; jj < numneigh[g]; jj++) {
+      const int j = firstneigh[g][jj] & NEIGHMASK;
+      consider_pair(g, j, true, j < nlocal && !recompute[j] && g_changed, rest_seen);
+    }
+    for (int r = reverse_start[g]; r < reverse_start[g + 1]; r++) {
+      const int i = reverse_list[r];
+      consider_pair(i, g, !recompute[i] && g_changed, true, rest_seen);
+    }
+  }
+  // the pairs of a changed ghost with local grains that keep their bests
+  for (const int c : changed_ghosts)
+    for (int r = reverse_start[c]; r < reverse_start[c + 1]; r++) {
+      const int i = reverse_list[r];
+      if (!recompute[i]) consider_pair(i, c, true, false, rest_seen);
+    }
+  for (const int g : looking_again) recompute[g] = 0;
+}
+
 /* ---------------------------------------------------------------------- */
 
 void PairBedloadRestitution::compute(int eflag, int vflag)
@@ -511,75 +638,42 @@ void PairBedloadRestitution::compute(int eflag, int vflag)
       BEDLOAD::forward_comm(comm, this);
     }
 
-    // every local grain's earliest event; after the first round only where the grain or a
-    // neighbour changed (the events of unchanged pairs are the same, so are the bests).
-    // The half list holds a pair of two local grains once and a local-ghost pair in the
-    // local grain's list (on both ranks), so each side is marked from the pair.
-    for (int ii = 0; ii < inum; ii++) {
-      const int i = ilist[ii];
-      recompute[i] = (round == 0 || changed[i] != 0.0) ? 1 : 0;
-    }
-    if (round > 0) {
+    // every local grain's earliest event: in the first round from every pair; after it
+    // only what the last round changed (find_changed_events)
+    if (round == 0) {
+      if (neighbor->ago == 0 || reverse_start.size() != static_cast<size_t>(nall) + 1)
+        build_reverse_neighbors();
       for (int ii = 0; ii < inum; ii++) {
         const int i = ilist[ii];
-        const bool i_changed = changed[i] != 0.0;
+        recompute[i] = 0;
+        best_tau[i] = kNoEvent;
+        best_partner[i] = -1.0;
+        best_index[i] = -1;
+      }
+      // each pair once, for both of its grains where local (a ghost's best is found by the
+      // rank that owns it, from its own copy of the pair)
+      for (int ii = 0; ii < inum; ii++) {
+        const int i = ilist[ii];
         const int *jlist = firstneigh[i];
         const int jnum = numneigh[i];
         for (int jj = 0; jj < jnum; jj++) {
           const int j = jlist[jj] & NEIGHMASK;
-          if (changed[j] != 0.0) recompute[i] = 1;
-          if (i_changed && j < nlocal) recompute[j] = 1;
+          consider_pair(i, j, true, j < nlocal, rest_seen);
         }
       }
-    }
-    for (int ii = 0; ii < inum; ii++) {
-      const int i = ilist[ii];
-      if (!recompute[i]) continue;
-      best_tau[i] = kNoEvent;
-      best_partner[i] = -1.0;
-      best_index[i] = -1;
-    }
-    // each pair once, for whichever of its local grains looks again (a ghost's best is
-    // found by the rank that owns it, from its own copy of the pair)
-    for (int ii = 0; ii < inum; ii++) {
-      const int i = ilist[ii];
-      const bool i_again = recompute[i] != 0;
-      const tagint itag = tag[i];
-      const bool i_frozen = frozen(i);
-      const int *jlist = firstneigh[i];
-      const int jnum = numneigh[i];
-      for (int jj = 0; jj < jnum; jj++) {
-        const int j = jlist[jj] & NEIGHMASK;
-        const bool j_again = j < nlocal && recompute[j];
-        if (!i_again && !j_again) continue;
-        const tagint jtag = tag[j];
-        if (jtag == itag || (i_frozen && frozen(j))) continue;
-        const bool i_first = itag < jtag;
-        double tau;
-        Vec3 normal;
-        const EventKind kind = next_event(i_first ? i : j, i_first ? j : i, tau, normal);
-        if (kind == EVENT_NONE) continue;
-        if (kind == EVENT_REST) {
-          rest_seen = 1;
-          continue;
-        }
-        if (i_again && better(tau, static_cast<double>(jtag), i)) {
-          best_tau[i] = tau;
-          best_partner[i] = static_cast<double>(jtag);
-          best_index[i] = j;
-        }
-        if (j_again && better(tau, static_cast<double>(itag), j)) {
-          best_tau[j] = tau;
-          best_partner[j] = static_cast<double>(itag);
-          best_index[j] = i;
-        }
-      }
+    } else {
+      find_changed_events(rest_seen);
     }
     comm_mode = COMM_BEST;
     BEDLOAD::forward_comm(comm, this);
 
     // resolve every pair whose two grains name each other (disjoint pairs)
-    for (int ii = 0; ii < inum; ii++) changed[ilist[ii]] = 0.0;
+    if (round == 0) {
+      for (int ii = 0; ii < inum; ii++) changed[ilist[ii]] = 0.0;
+    } else {
+      for (const int c : changed_local) changed[c] = 0.0;
+    }
+    changed_local.clear();
     int applied = 0;
     for (int ii = 0; ii < inum; ii++) {
       const int i = ilist[ii];
@@ -631,8 +725,11 @@ void PairBedloadRestitution::compute(int eflag, int vflag)
         if (tag[i] < tag[j]) step_separations += 1.0;
       }
       applied++;
-      if (a < nlocal) changed[a] = 1.0;
-      if (b < nlocal) changed[b] = 1.0;
+      for (const int c : {a, b})
+        if (c < nlocal && changed[c] == 0.0) {
+          changed[c] = 1.0;
+          changed_local.push_back(c);
+        }
       // a grain pushed into the bed stays on it
       if (bed) {
         if (a < nlocal) bed->keep_off_bed(a);

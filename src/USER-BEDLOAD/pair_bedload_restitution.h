@@ -140,6 +140,14 @@ class PairBedloadRestitution : public Pair {
   EventKind next_event(int a, int b, double &tau, BEDLOAD::Vec3 &normal) const;
   double inverse_mass(int i) const { return frozen(i) ? 0.0 : 1.0 / inertial_mass(i); }
   bool better(double tau, double partner, int i) const;
+  void consider_pair(int i, int j, bool for_i, bool for_j, int &rest_seen);
+  void build_reverse_neighbors();
+  void find_changed_events(int &rest_seen);
+  // the rounds after the first (find_changed_events): for atom j, the local grains whose
+  // half list holds it; the local grains and ghosts the last round changed; the grains
+  // that look for their best event again
+  std::vector<int> reverse_start, reverse_list;
+  std::vector<int> changed_local, changed_ghosts, looking_again;
 };
 
 }    // namespace LAMMPS_NS
