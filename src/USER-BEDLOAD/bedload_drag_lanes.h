@@ -67,17 +67,6 @@ BEDLOAD_ALWAYS_INLINE void inertia_lanes(DragLanes &g, const FluidInertia &fluid
   }
 }
 
-// The series of phi1 (bedload_kernels.h), for the lanes below its threshold.
-BEDLOAD_ALWAYS_INLINE double phi1_series(double z)
-{
-  return 1.0 + z * (-0.5 + z * (1.0 / 6 + z * (-1.0 / 24 + z * (1.0 / 120 - z / 720))));
-}
-
-BEDLOAD_ALWAYS_INLINE double phi2_series(double z)
-{
-  return 0.5 + z * (-1.0 / 6 + z * (1.0 / 24 + z * (-1.0 / 120 + z * (1.0 / 720 - z / 5040))));
-}
-
 // phi1(z) of lanes [0, n): the series everywhere (a loop the compiler vectorizes), then
 // the exponential where z >= 1e-2 (or NaN), as phi1() chooses
 BEDLOAD_ALWAYS_INLINE void phi1_lanes(const double *z, double *phi, int n)

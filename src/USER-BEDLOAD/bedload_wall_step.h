@@ -69,6 +69,22 @@ namespace detail {
   }
 }    // namespace detail
 
+// A grain not resting, clear of the bed over the whole chord of the step (centre heights
+// y0 at its start and y1 at its end above bed.clear_height: most flying grains): no
+// contact, no placement, position and velocity as the drag fix left them; only the hop
+// height (hop_max, of a hopping grain) grows. True if so; the caller needs nothing else of
+// the grain, so the fix asks before it gathers the rest.
+template <class BED>
+BEDLOAD_ALWAYS_INLINE bool clear_step(const BED &bed, const BedRules &rules, int state, double y0,
+                                      double y1, double radius, double &hop_max)
+{
+  if (state == GRAIN_RESTING) return false;
+  const double clear = bed.clear_height(radius);
+  if (!(y0 > clear && y1 > clear)) return false;
+  if (state == GRAIN_HOPPING) hop_max = std::max(hop_max, y1 - rules.plane);
+  return true;
+}
+
 // The step of grain g at bed `bed` from t_start (time on the fix's clock) over dt.
 template <class BED, class Events>
 BEDLOAD_ALWAYS_INLINE void bed_step(const BED &bed, const BedRules &rules, double t_start,
@@ -78,15 +94,7 @@ BEDLOAD_ALWAYS_INLINE void bed_step(const BED &bed, const BedRules &rules, doubl
   g.contacts = 0;
   g.projected = false;
   g.moved = false;
-  if (g.state != GRAIN_RESTING) {
-    // clear of the bed over the whole chord (most flying grains): no contact, no
-    // placement, position and velocity as the drag fix left them; only the hop height
-    const double clear = bed.clear_height(r);
-    if (g.x0[1] > clear && g.x1[1] > clear) {
-      if (g.state == GRAIN_HOPPING) g.hop_max = std::max(g.hop_max, g.x1[1] - rules.plane);
-      return;
-    }
-  }
+  if (clear_step(bed, rules, g.state, g.x0[1], g.x1[1], r, g.hop_max)) return;
   const Vec3 x0 = g.x0, v0 = g.v0;
   Vec3 x1 = g.x1, vh = g.vh;
   const Vec3 delta = 2.0 * (vh - v0);

@@ -690,6 +690,10 @@ template <class Model> void FixBedloadWall::resolve_contacts()
   for (int i = 0; i < atom->nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
     double *s_i = peratom[i];
+    // most grains fly clear of the bed: decided from two heights, before the rest
+    if (BEDLOAD::clear_step(bed, bed_rules, static_cast<int>(s_i[COL_STATE]), s_i[COL_X0 + 1],
+                            x[i][1], radius[i], s_i[COL_HOP_MAX]))
+      continue;
     grain.radius = radius[i];
     grain.x0 = Vec3(s_i[COL_X0], s_i[COL_X0 + 1], s_i[COL_X0 + 2]);
     grain.v0 = Vec3(s_i[COL_V0], s_i[COL_V0 + 1], s_i[COL_V0 + 2]);
