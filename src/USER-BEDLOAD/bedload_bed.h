@@ -156,7 +156,12 @@ class BedRow {
   Vec3 centre(long k) const
   {
     const long n = count();
-    const long index = ((k % n) + n) % n;
+    // k is almost always within one period: no integer division then (tens of cycles each)
+    long index = k;
+    if (index < 0 || index >= n) {
+      index = k % n;
+      if (index < 0) index += n;
+    }
     return Vec3(origin_ + k * spacing_, plane_ + heights_[index], 0.0);
   }
 
