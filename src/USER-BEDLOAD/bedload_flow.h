@@ -100,6 +100,7 @@ struct FlowLog {
   static constexpr bool kReuseAtSameHeight = true;
   static constexpr int kNumVariables = 0;
   LogLaw law;
+  double scale = 0.0;    // u*/kappa (length/time), folded by make()
 
   static SubModelInfo info()
   {
@@ -119,6 +120,7 @@ struct FlowLog {
     flow.law.kappa = values.number[1];
     flow.law.ks = values.number[2];
     flow.law.datum = values.number[3];
+    flow.scale = flow.law.ustar / flow.law.kappa;
     return flow;
   }
   // the law must start below the top, and U, which grows with height, be finite there
@@ -136,7 +138,7 @@ struct FlowLog {
   BEDLOAD_ALWAYS_INLINE Vec3 velocity(const double *x, const FlowAxes &axes, const Vec3 &) const
   {
     Vec3 flow = Vec3::Zero();
-    flow[axes.streamwise] = log_law_velocity(x[axes.vertical], law);
+    flow[axes.streamwise] = log_law_velocity(x[axes.vertical], law, scale);
     return flow;
   }
 };

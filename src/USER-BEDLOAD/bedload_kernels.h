@@ -142,12 +142,19 @@ struct LogLaw {
   double datum = 0.0;    // height of the mean bed plane y = 0 (length)
 };
 
-// U(y) = (u*/kappa) ln(30 (y - datum) / k_s) above y - datum = k_s/30, zero below.
-BEDLOAD_ALWAYS_INLINE double log_law_velocity(double height, const LogLaw &law)
+// U(y) = (u*/kappa) ln(30 (y - datum) / k_s) above y - datum = k_s/30, zero below; with
+// u*/kappa given (scale, folded once per run by a loop over grains: one division less
+// per grain) or computed here.
+BEDLOAD_ALWAYS_INLINE double log_law_velocity(double height, const LogLaw &law, double scale)
 {
   const double above_bed = height - law.datum;
   if (above_bed * 30.0 <= law.ks) return 0.0;
-  return law.ustar / law.kappa * std::log(30.0 * above_bed / law.ks);
+  return scale * std::log(30.0 * above_bed / law.ks);
+}
+
+BEDLOAD_ALWAYS_INLINE double log_law_velocity(double height, const LogLaw &law)
+{
+  return log_law_velocity(height, law, law.ustar / law.kappa);
 }
 
 // ---------------------------------------------------------------------

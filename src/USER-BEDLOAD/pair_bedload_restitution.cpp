@@ -530,7 +530,8 @@ void PairBedloadRestitution::build_reverse_neighbors()
   }
   for (int j = 0; j < nall; j++) reverse_start[j + 1] += reverse_start[j];
   reverse_list.resize(reverse_start[nall]);
-  std::vector<int> fill(reverse_start.begin(), reverse_start.end() - 1);
+  std::vector<int> &fill = reverse_fill;    // next free place of each atom's list
+  fill.assign(reverse_start.begin(), reverse_start.end() - 1);
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
     for (int jj = 0; jj < numneigh[i]; jj++)

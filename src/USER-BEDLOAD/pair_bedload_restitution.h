@@ -146,7 +146,7 @@ class PairBedloadRestitution : public Pair {
   // the rounds after the first (find_changed_events): for atom j, the local grains whose
   // half list holds it; the local grains and ghosts the last round changed; the grains
   // that look for their best event again
-  std::vector<int> reverse_start, reverse_list;
+  std::vector<int> reverse_start, reverse_list, reverse_fill;
   std::vector<int> changed_local, changed_ghosts, looking_again;
 };
 
