@@ -852,12 +852,13 @@ double FixBedloadWall::unwrapped_x(int i, double x) const
 
 void FixBedloadWall::end_of_step()
 {
-  (this->*hold_resting_fn)();
-  save_start_of_step();
+  (this->*hold_resting_fn)();    // and saves the start of the next step
   clock += update->dt;
   if (!events_path.empty() && update->ntimestep % events_every == 0) flush_events();
 }
 
+// a resting grain keeps no velocity into the bed; then every grain's position and
+// velocity are saved as the start of the next step (save_start_of_step, in the same pass)
 template <class Model> void FixBedloadWall::hold_resting()
 {
   const typename Model::Geometry &bed = geometries.of(static_cast<const Model *>(nullptr));
@@ -865,10 +866,17 @@ template <class Model> void FixBedloadWall::hold_resting()
   double **v = atom->v;
   const int *mask = atom->mask;
   for (int i = 0; i < atom->nlocal; i++) {
-    if (!(mask[i] & groupbit) || peratom[i][COL_STATE] != BEDLOAD::GRAIN_RESTING) continue;
-    const BEDLOAD::BedTouch touch = bed.settle(Vec3(x[i][0], x[i][1], x[i][2]), atom->radius[i]);
-    const Vec3 held = BEDLOAD::without_inward_velocity(Vec3(v[i][0], v[i][1], v[i][2]), touch);
-    for (int k = 0; k < 3; k++) v[i][k] = held[k];
+    if (!(mask[i] & groupbit)) continue;
+    double *s_i = peratom[i];
+    if (s_i[COL_STATE] == BEDLOAD::GRAIN_RESTING) {
+      const BEDLOAD::BedTouch touch = bed.settle(Vec3(x[i][0], x[i][1], x[i][2]), atom->radius[i]);
+      const Vec3 held = BEDLOAD::without_inward_velocity(Vec3(v[i][0], v[i][1], v[i][2]), touch);
+      for (int k = 0; k < 3; k++) v[i][k] = held[k];
+    }
+    for (int k = 0; k < 3; k++) {
+      s_i[COL_X0 + k] = x[i][k];
+      s_i[COL_V0 + k] = v[i][k];
+    }
   }
 }
 

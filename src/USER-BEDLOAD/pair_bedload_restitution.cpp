@@ -644,9 +644,11 @@ void PairBedloadRestitution::compute(int eflag, int vflag)
     if (round == 0) {
       if (neighbor->ago == 0 || reverse_start.size() != static_cast<size_t>(nall) + 1)
         build_reverse_neighbors();
+      changed_local.clear();    // the last step's
       for (int ii = 0; ii < inum; ii++) {
         const int i = ilist[ii];
         recompute[i] = 0;
+        changed[i] = 0.0;
         best_tau[i] = kNoEvent;
         best_partner[i] = -1.0;
         best_index[i] = -1;
@@ -669,11 +671,7 @@ void PairBedloadRestitution::compute(int eflag, int vflag)
     BEDLOAD::forward_comm(comm, this);
 
     // resolve every pair whose two grains name each other (disjoint pairs)
-    if (round == 0) {
-      for (int ii = 0; ii < inum; ii++) changed[ilist[ii]] = 0.0;
-    } else {
-      for (const int c : changed_local) changed[c] = 0.0;
-    }
+    for (const int c : changed_local) changed[c] = 0.0;    // the first round cleared all
     changed_local.clear();
     int applied = 0;
     for (int ii = 0; ii < inum; ii++) {
