@@ -164,15 +164,18 @@ BEDLOAD_ALWAYS_INLINE double log_law_velocity(double height, const LogLaw &law)
 // ---------------------------------------------------------------------
 
 // phi1(z) = (1 - exp(-z)) / z,  phi2(z) = (z - 1 + exp(-z)) / z^2; series below 1e-2
-// because both forms cancel there (error of the truncated series < 1e-16).
+// because both forms cancel there (error of the truncated series < 1e-16). The last
+// coefficients multiply (a division would sit on every grain's critical path); that
+// rounds the last term differently, far below one rounding of the sum.
 BEDLOAD_ALWAYS_INLINE double phi1_series(double z)
 {
-  return 1.0 + z * (-0.5 + z * (1.0 / 6 + z * (-1.0 / 24 + z * (1.0 / 120 - z / 720))));
+  return 1.0 + z * (-0.5 + z * (1.0 / 6 + z * (-1.0 / 24 + z * (1.0 / 120 - z * (1.0 / 720)))));
 }
 
 BEDLOAD_ALWAYS_INLINE double phi2_series(double z)
 {
-  return 0.5 + z * (-1.0 / 6 + z * (1.0 / 24 + z * (-1.0 / 120 + z * (1.0 / 720 - z / 5040))));
+  return 0.5 +
+      z * (-1.0 / 6 + z * (1.0 / 24 + z * (-1.0 / 120 + z * (1.0 / 720 - z * (1.0 / 5040)))));
 }
 
 BEDLOAD_ALWAYS_INLINE double phi1(double z)
