@@ -395,7 +395,10 @@ def single_stage(case, settings, out, progress):
     return run_job(job, settings, progress)
 
 
-def multi_stage(case, settings, out, progress, single_summary):
+def write_multi_start(case, settings, out, single_summary):
+    """Stage 2's start of `case` (OUT/NAME/multi/init.data) from its single stage's p(y) and
+    mean velocity (`single_summary`, the single stage's summary); returns its path. The
+    benchmarks (bench/wallclock.py) start from it too."""
     single = RunLayout(stage_dir(out, case, "single"))
     multi = RunLayout(stage_dir(out, case, "multi"))
     multi.folder.mkdir(parents=True, exist_ok=True)
@@ -408,7 +411,12 @@ def multi_stage(case, settings, out, progress, single_summary):
     write_data(multi.init, case, placed, length,
                f"BEDLOAD {case.label} stage 2: {grains} grains placed by the single stage's "
                f"p(y) (u_p = {u_mean:.3f} cm/s)")
-    job = make_job(case, "multi", settings, out, {"init": str(multi.init.resolve())})
+    return multi.init
+
+
+def multi_stage(case, settings, out, progress, single_summary):
+    init = write_multi_start(case, settings, out, single_summary)
+    job = make_job(case, "multi", settings, out, {"init": str(init.resolve())})
     return run_job(job, settings, progress)
 
 
