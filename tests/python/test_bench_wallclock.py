@@ -12,11 +12,10 @@ import sys
 import numpy as np
 import pytest
 
+import wallclock  # bench/, on pytest.ini's pythonpath
 from bedload import datafile, model, paths
 
 REPO = paths.root()
-sys.path.insert(0, str(REPO / "bench"))
-import wallclock  # noqa: E402  (bench/ is not a package)
 
 
 def test_slab_start_keeps_every_grain_and_spreads_it_over_the_slab(tmp_path):
