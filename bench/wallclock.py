@@ -261,7 +261,13 @@ def main():
     for name in args.scenes:
         run = 3 if name == "3d" else int(name)
         case = model.case(run)
-        start = make_start(run, starts_dir, args.grains, args.single_grains, args.single_blocks)
+        if args.job:    # a main job's own start, never one made in its folder
+            start = RunLayout(stage_dir(starts_dir, case, "multi")).init
+            if not start.exists():
+                parser.error(f"--job {args.job}: no stage-2 start {start} (run {run})")
+        else:
+            start = make_start(run, starts_dir, args.grains, args.single_grains,
+                               args.single_blocks)
         if name == "3d":
             start = slab_start(start, args.out / "run3_slab.data", case)
             scenes[name] = (case, start, 3, "flat")

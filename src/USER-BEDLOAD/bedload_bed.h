@@ -156,6 +156,7 @@ class BedRow {
   Vec3 centre(long k) const
   {
     const long n = count();
+    if (n == 0) return Vec3(origin_ + k * spacing_, plane_, 0.0);    // an empty row
     // k is almost always within one period: no integer division then (tens of cycles each)
     long index = k;
     if (index < 0 || index >= n) {

@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <cstring>
 #include <random>
 
@@ -20,11 +21,14 @@ namespace {
 // same bits (so NaN equals NaN of the same payload, and 0.0 differs from -0.0)
 bool same_bits(double a, double b)
 {
-  return std::memcmp(&a, &b, sizeof a) == 0;
+  std::uint64_t bits_a = 0, bits_b = 0;
+  std::memcpy(&bits_a, &a, sizeof a);
+  std::memcpy(&bits_b, &b, sizeof b);
+  return bits_a == bits_b;
 }
 
 struct Grain {
-  double diameter, inv_inertia;
+  double diameter = 0.0, inv_inertia = 0.0;
   Vec3 accel, u, flow;
 };
 
