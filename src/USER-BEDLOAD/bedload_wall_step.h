@@ -100,8 +100,10 @@ BEDLOAD_ALWAYS_INLINE void bed_step(const BED &bed, const BedRules &rules, doubl
   const Vec3 delta = 2.0 * (vh - v0);
   int contacts = 0;
 
+  bool settled = false;    // x1 is where settle() put it, or clear of the bed
   if (g.state == GRAIN_RESTING) {
     // carried along the bed surface; lifts off when its free motion leaves it
+    settled = true;
     const BedTouch touch = bed.settle(x1, r);
     if (touch.count == 0) {
       detail::start_hop(g, rules, events, x0[0], t_start, x1[1]);
@@ -169,8 +171,10 @@ BEDLOAD_ALWAYS_INLINE void bed_step(const BED &bed, const BedRules &rules, doubl
     }
   }
 
-  // never end a step inside or below the bed: place the grain on its surface
-  const BedTouch touch = x1[1] > bed.clear_height(r) ? BedTouch() : bed.settle(x1, r);
+  // never end a step inside or below the bed: place the grain on its surface (a grain that
+  // rested is there already: settle() leaves a settled position as it is, to the bit,
+  // since its rounding is far inside the touch tolerance)
+  const BedTouch touch = (settled || x1[1] > bed.clear_height(r)) ? BedTouch() : bed.settle(x1, r);
   if (touch.count > 0 && touch.position != x1) {
     if (g.state != GRAIN_RESTING) {
       g.projected = true;
