@@ -73,7 +73,7 @@ BEDLOAD_ALWAYS_INLINE void phi1_lanes(const double *z, double *phi, int n)
 {
   for (int l = 0; l < n; l++) phi[l] = phi1_series(z[l]);
   for (int l = 0; l < n; l++)
-    if (!(z[l] < 1.0e-2)) phi[l] = -std::expm1(-z[l]) / z[l];
+    if (!(z[l] < 1.0e-2)) phi[l] = phi1_exponential(z[l]);
 }
 
 // |U - u| of lanes [0, n), summed as Vec3::norm() sums: (x^2 + y^2) + z^2
@@ -104,6 +104,21 @@ BEDLOAD_ALWAYS_INLINE void relaxation_rate_lanes(const DragLanes &g,
   }
 }
 
+// relaxed_velocity() of lanes [0, n) from g.u over h with rates lambda, into `out` (which
+// may be g.u: each lane reads its own values before it writes them)
+BEDLOAD_ALWAYS_INLINE void relaxed_velocity_lanes(const DragLanes &g, const double *lambda,
+                                                  double h, double (&out)[3][kDragLanes], int n)
+{
+  double z[kDragLanes], phi[kDragLanes];
+  for (int l = 0; l < n; l++) z[l] = lambda[l] * h;
+  phi1_lanes(z, phi, n);
+  for (int l = 0; l < n; l++) {
+    const double kick = h * phi[l];
+    for (int k = 0; k < 3; k++)
+      out[k][l] = g.u[k][l] + kick * (g.accel[k][l] + lambda[l] * (g.flow[k][l] - g.u[k][l]));
+  }
+}
+
 // relaxed_first_half() of lanes [0, n): g.dx gets the displacement over h, g.u the
 // velocity after h/2
 template <bool DRAGS, class Law>
@@ -119,10 +134,7 @@ BEDLOAD_ALWAYS_INLINE void first_half_lanes(DragLanes &g, const Law &law, double
   }
   for (int l = 0; l < n; l++) {
     const double z = lambda[l] * h;
-    if (z < 1.0e-2) continue;
-    const double e = std::expm1(-0.5 * z);
-    phi1_half[l] = -2.0 * e / z;
-    phi2_full[l] = (z + e * (2.0 + e)) / (z * z);
+    if (!(z < 1.0e-2)) phi1_half_phi2_exponential(z, phi1_half[l], phi2_full[l]);
   }
   for (int l = 0; l < n; l++) {
     const double move = h * h * phi2_full[l], kick = 0.5 * h * phi1_half[l];
@@ -142,25 +154,12 @@ template <bool DRAGS, class Law>
 BEDLOAD_ALWAYS_INLINE void second_half_lanes(DragLanes &g, const Law &law, double h, int n)
 {
   if (DRAGS) {
-    double lambda[kDragLanes], z[kDragLanes], phi[kDragLanes];
+    double lambda[kDragLanes];
     double predicted[3][kDragLanes];
     relaxation_rate_lanes<true>(g, g.u, law, g.beta, lambda, n);
-    for (int l = 0; l < n; l++) z[l] = lambda[l] * h;
-    phi1_lanes(z, phi, n);
-    for (int l = 0; l < n; l++) {
-      const double kick = h * phi[l];
-      for (int k = 0; k < 3; k++)
-        predicted[k][l] =
-            g.u[k][l] + kick * (g.accel[k][l] + lambda[l] * (g.flow[k][l] - g.u[k][l]));
-    }
+    relaxed_velocity_lanes(g, lambda, h, predicted, n);
     relaxation_rate_lanes<true>(g, predicted, law, g.beta, lambda, n);
-    for (int l = 0; l < n; l++) z[l] = lambda[l] * h;
-    phi1_lanes(z, phi, n);
-    for (int l = 0; l < n; l++) {
-      const double kick = h * phi[l];
-      for (int k = 0; k < 3; k++)
-        g.u[k][l] = g.u[k][l] + kick * (g.accel[k][l] + lambda[l] * (g.flow[k][l] - g.u[k][l]));
-    }
+    relaxed_velocity_lanes(g, lambda, h, g.u, n);
   } else {
     for (int l = 0; l < n; l++) {
       g.beta[l] = 0.0;

@@ -26,6 +26,7 @@
 
 #include <cmath>
 #include <string>
+#include <type_traits>
 
 namespace BEDLOAD {
 
@@ -152,6 +153,12 @@ struct DragOff {
   std::string check_folded() const { return std::string(); }
   BEDLOAD_ALWAYS_INLINE double beta(double, double) const { return 0.0; }
 };
+
+// does Law drag? (the loops of 'drag off' leave the drag out at compile time)
+template <class Law> constexpr bool drags()
+{
+  return !std::is_same<Law, DragOff>::value;
+}
 
 // The laws of bedload_submodel_list.h: an id each (DragLinearId, ...), in list order, and
 // their table.

@@ -178,10 +178,16 @@ BEDLOAD_ALWAYS_INLINE double phi2_series(double z)
       z * (-1.0 / 6 + z * (1.0 / 24 + z * (-1.0 / 120 + z * (1.0 / 720 - z * (1.0 / 5040)))));
 }
 
+// the exponential form of phi1, for z >= 1e-2
+BEDLOAD_ALWAYS_INLINE double phi1_exponential(double z)
+{
+  return -std::expm1(-z) / z;
+}
+
 BEDLOAD_ALWAYS_INLINE double phi1(double z)
 {
   if (z < 1.0e-2) return phi1_series(z);
-  return -std::expm1(-z) / z;
+  return phi1_exponential(z);
 }
 
 BEDLOAD_ALWAYS_INLINE double phi2(double z)
@@ -207,6 +213,14 @@ inline Vec3 relaxed_displacement(const Vec3 &u0, const Vec3 &accel, const Vec3 &
 // phi1(z/2) and phi2(z) together, for the first half of a step (velocity after h/2,
 // displacement after h): one exponential, since exp(-z) = exp(-z/2)^2, so
 // expm1(-z) = e (2 + e) with e = expm1(-z/2) (no cancellation: 2 + e lies in (1, 2]).
+BEDLOAD_ALWAYS_INLINE void phi1_half_phi2_exponential(double z, double &phi1_half,
+                                                      double &phi2_full)
+{
+  const double e = std::expm1(-0.5 * z);
+  phi1_half = -2.0 * e / z;
+  phi2_full = (z + e * (2.0 + e)) / (z * z);
+}
+
 BEDLOAD_ALWAYS_INLINE void phi1_half_phi2(double z, double &phi1_half, double &phi2_full)
 {
   if (z < 1.0e-2) {
@@ -214,9 +228,7 @@ BEDLOAD_ALWAYS_INLINE void phi1_half_phi2(double z, double &phi1_half, double &p
     phi2_full = phi2(z);
     return;
   }
-  const double e = std::expm1(-0.5 * z);
-  phi1_half = -2.0 * e / z;
-  phi2_full = (z + e * (2.0 + e)) / (z * z);
+  phi1_half_phi2_exponential(z, phi1_half, phi2_full);
 }
 
 // The first half of a velocity-Verlet step in one pass: the displacement over h and the

@@ -32,7 +32,6 @@
 #include <cstring>
 #include <limits>
 #include <string>
-#include <type_traits>
 #include <vector>
 
 using namespace LAMMPS_NS;
@@ -66,11 +65,6 @@ int axis_index(const char *name)
   return -1;
 }
 
-// the loops of 'drag off' leave the drag out at compile time
-template <class Law> constexpr bool drags()
-{
-  return !std::is_same<Law, BEDLOAD::DragOff>::value;
-}
 }    // namespace
 
 /* ---------------------------------------------------------------------- */
@@ -621,13 +615,13 @@ void FixBedloadDrag::check_constants()
    the next block of the group's grains from grain i on (at most kDragLanes; i moves
    past them): diameter, 1/(m + C_M rho V), the acceleration from every force but drag,
    the velocity and the flow flow_at(i) into `lanes`, the indices into `index`; their
-   submerged weights are added to weight_sum. Returns how many.
+   submerged weights are added to *weight_sum (if given). Returns how many.
 ------------------------------------------------------------------------- */
 
 template <bool WEIGHT, class FlowAt>
 BEDLOAD_ALWAYS_INLINE int FixBedloadDrag::gather_block(int &i, int nlocal,
                                                        BEDLOAD::DragLanes &lanes, int *index,
-                                                       FlowAt flow_at, Vec3 &weight_sum) const
+                                                       FlowAt flow_at, Vec3 *weight_sum) const
 {
   const int *mask = atom->mask;
   const double *rmass = atom->rmass, *radius = atom->radius;
@@ -646,9 +640,9 @@ BEDLOAD_ALWAYS_INLINE int FixBedloadDrag::gather_block(int &i, int nlocal,
     index[n++] = i;
   }
   BEDLOAD::inertia_lanes<WEIGHT>(lanes, fluid, weight_accel, n);
-  if (WEIGHT)    // in grain order, as the sum always ran
+  if (WEIGHT && weight_sum)    // in grain order, as the sum always ran
     for (int l = 0; l < n; l++)
-      for (int k = 0; k < 3; k++) weight_sum[k] += lanes.weight[k][l];
+      for (int k = 0; k < 3; k++) (*weight_sum)[k] += lanes.weight[k][l];
   return n;
 }
 
@@ -669,15 +663,14 @@ template <class Flow, class Law, bool WEIGHT> void FixBedloadDrag::first_half()
   BEDLOAD::DragLanes lanes;
   int index[BEDLOAD::kDragLanes];
 
-  Vec3 weight_sum = Vec3::Zero();    // the second half sums the weight
   const auto flow_at = [&](int j) {
     return start_flow_velocity(profile, j);
   };
 
   int i = 0;
   while (i < nlocal) {
-    const int n = gather_block<WEIGHT>(i, nlocal, lanes, index, flow_at, weight_sum);
-    BEDLOAD::first_half_lanes<drags<Law>()>(lanes, law, dtv, n);
+    const int n = gather_block<WEIGHT>(i, nlocal, lanes, index, flow_at, nullptr);
+    BEDLOAD::first_half_lanes<BEDLOAD::drags<Law>()>(lanes, law, dtv, n);
     for (int l = 0; l < n; l++) {
       const int j = index[l];
       for (int k = 0; k < 3; k++) {
@@ -714,15 +707,16 @@ template <class Flow, class Law, bool WEIGHT> void FixBedloadDrag::second_half()
 
   int i = 0;
   while (i < nlocal) {
-    const int n = gather_block<WEIGHT>(i, nlocal, lanes, index, flow_at, weight_sum);
-    BEDLOAD::second_half_lanes<drags<Law>()>(lanes, law, dtf, n);
+    const int n = gather_block<WEIGHT>(i, nlocal, lanes, index, flow_at, &weight_sum);
+    BEDLOAD::second_half_lanes<BEDLOAD::drags<Law>()>(lanes, law, dtf, n);
     for (int l = 0; l < n; l++) {
       const int j = index[l];
       double *state = fluid_state[j];
       for (int k = 0; k < 3; k++) {
         v[j][k] = lanes.u[k][l];
         state[k] = lanes.flow[k][l];
-        if (drags<Law>()) drag_sum[k] += lanes.beta[l] * (lanes.flow[k][l] - lanes.u[k][l]);
+        if (BEDLOAD::drags<Law>())
+          drag_sum[k] += lanes.beta[l] * (lanes.flow[k][l] - lanes.u[k][l]);
       }
       state[3] = BEDLOAD::particle_reynolds(lanes.slip_speed[l], lanes.diameter[l], nu_fluid);
       flow_height[j] = x[j][axes.vertical];
@@ -758,7 +752,7 @@ template <class Flow, class Law> void FixBedloadDrag::store_outputs()
     const double diameter = 2.0 * radius[i];
     const Vec3 flow = flow_velocity(profile, i);
     const Vec3 slip = flow - Vec3(v[i][0], v[i][1], v[i][2]);
-    if (drags<Law>()) {
+    if (BEDLOAD::drags<Law>()) {
       const Vec3 drag = law.beta(slip.norm(), diameter) * slip;
       for (int k = 0; k < 3; k++) force_local[k] += drag[k];
     }

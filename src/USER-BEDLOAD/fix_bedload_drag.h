@@ -128,7 +128,7 @@ class FixBedloadDrag : public Fix {
   template <class Flow, class Law> void select_loops();
   template <bool WEIGHT, class FlowAt>
   int gather_block(int &i, int nlocal, BEDLOAD::DragLanes &lanes, int *index, FlowAt flow_at,
-                   BEDLOAD::Vec3 &weight_sum) const;
+                   BEDLOAD::Vec3 *weight_sum) const;
   void check_grains();
   void find_flow_variables();
   void evaluate_flow_variables();

@@ -64,9 +64,9 @@ const char *const kKeywords =
 FixBedloadWall::FixBedloadWall(LAMMPS *lmp, int narg, char **arg) :
     FixBedloadPerAtom(lmp, narg, arg, NCOL), bed_model(BEDLOAD::BED_BedFlat), plane(0.0),
     bed_diameter(0.0), origin(0.0), origin_set(false), height_sigma(0.0), sigma_set(false),
-    resolve_fn(nullptr), hold_resting_fn(nullptr), keep_off_fn(nullptr), coeff_e(0.0), coeff_f(0.0),
-    coeffs_set(false), rest_speed(0.0), rest_auto(true), max_contacts(10), nbins(50), vmax(0.0),
-    lmax(0.0), hmax(0.0), vmax_set(false), lmax_set(false), hmax_set(false), sums{},
+    resolve_fn(nullptr), hold_and_save_fn(nullptr), keep_off_fn(nullptr), coeff_e(0.0),
+    coeff_f(0.0), coeffs_set(false), rest_speed(0.0), rest_auto(true), max_contacts(10), nbins(50),
+    vmax(0.0), lmax(0.0), hmax(0.0), vmax_set(false), lmax_set(false), hmax_set(false), sums{},
     step_contacts(0), step_projected(0), step_max_contacts(0), reduced_sums{}, reduced_step{},
     reduced_at(-1), clock(0.0), time_offset(0.0), restart_time_pending(false), restart_time(0.0),
     restart_step(0), events_every(100), events_fp(nullptr)
@@ -470,7 +470,7 @@ void FixBedloadWall::build_bed()
 template <class Model> void FixBedloadWall::select_loops()
 {
   resolve_fn = &FixBedloadWall::resolve_contacts<Model>;
-  hold_resting_fn = &FixBedloadWall::hold_resting<Model>;
+  hold_and_save_fn = &FixBedloadWall::hold_resting_and_save<Model>;
   keep_off_fn = &FixBedloadWall::keep_off<Model>;
 }
 
@@ -636,15 +636,17 @@ void FixBedloadWall::setup(int /*vflag*/)
 
 void FixBedloadWall::save_start_of_step()
 {
-  double **x = atom->x;
-  double **v = atom->v;
   const int *mask = atom->mask;
-  for (int i = 0; i < atom->nlocal; i++) {
-    if (!(mask[i] & groupbit)) continue;
-    for (int k = 0; k < 3; k++) {
-      peratom[i][COL_X0 + k] = x[i][k];
-      peratom[i][COL_V0 + k] = v[i][k];
-    }
+  for (int i = 0; i < atom->nlocal; i++)
+    if (mask[i] & groupbit) save_start(i);
+}
+
+// grain i's position and velocity, as the start of the next step
+void FixBedloadWall::save_start(int i)
+{
+  for (int k = 0; k < 3; k++) {
+    peratom[i][COL_X0 + k] = atom->x[i][k];
+    peratom[i][COL_V0 + k] = atom->v[i][k];
   }
 }
 
@@ -852,14 +854,14 @@ double FixBedloadWall::unwrapped_x(int i, double x) const
 
 void FixBedloadWall::end_of_step()
 {
-  (this->*hold_resting_fn)();    // and saves the start of the next step
+  (this->*hold_and_save_fn)();
   clock += update->dt;
   if (!events_path.empty() && update->ntimestep % events_every == 0) flush_events();
 }
 
 // a resting grain keeps no velocity into the bed; then every grain's position and
 // velocity are saved as the start of the next step (save_start_of_step, in the same pass)
-template <class Model> void FixBedloadWall::hold_resting()
+template <class Model> void FixBedloadWall::hold_resting_and_save()
 {
   const typename Model::Geometry &bed = geometries.of(static_cast<const Model *>(nullptr));
   double **x = atom->x;
@@ -867,16 +869,12 @@ template <class Model> void FixBedloadWall::hold_resting()
   const int *mask = atom->mask;
   for (int i = 0; i < atom->nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
-    double *s_i = peratom[i];
-    if (s_i[COL_STATE] == BEDLOAD::GRAIN_RESTING) {
+    if (peratom[i][COL_STATE] == BEDLOAD::GRAIN_RESTING) {
       const BEDLOAD::BedTouch touch = bed.settle(Vec3(x[i][0], x[i][1], x[i][2]), atom->radius[i]);
       const Vec3 held = BEDLOAD::without_inward_velocity(Vec3(v[i][0], v[i][1], v[i][2]), touch);
       for (int k = 0; k < 3; k++) v[i][k] = held[k];
     }
-    for (int k = 0; k < 3; k++) {
-      s_i[COL_X0 + k] = x[i][k];
-      s_i[COL_V0 + k] = v[i][k];
-    }
+    save_start(i);
   }
 }
 

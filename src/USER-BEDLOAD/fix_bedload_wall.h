@@ -91,7 +91,7 @@ class FixBedloadWall : public FixBedloadPerAtom, public BEDLOAD::BedConstraint {
   bool sigma_set;
   // the loops of the bed style, chosen once (the bed does not change)
   void (FixBedloadWall::*resolve_fn)();
-  void (FixBedloadWall::*hold_resting_fn)();
+  void (FixBedloadWall::*hold_and_save_fn)();
   bool (FixBedloadWall::*keep_off_fn)(int, bool);
   BEDLOAD::BedRules bed_rules;    // restitution, plane, maxcontacts
 
@@ -159,9 +159,10 @@ class FixBedloadWall : public FixBedloadPerAtom, public BEDLOAD::BedConstraint {
   template <class Model> void build_bed_as();
   template <class Model> void select_loops();
   void save_start_of_step();
+  void save_start(int i);
   struct GrainEvents;
   template <class Model> void resolve_contacts();
-  template <class Model> void hold_resting();
+  template <class Model> void hold_resting_and_save();
   template <class Model> bool keep_off(int i, bool move);
   double rest_threshold(int i) const;
   void record_contact(int i, double time, const BEDLOAD::Vec3 &at, const BEDLOAD::Vec3 &normal,

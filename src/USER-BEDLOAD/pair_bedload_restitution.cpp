@@ -539,6 +539,23 @@ void PairBedloadRestitution::build_reverse_neighbors()
   }
 }
 
+// no best event of grain i yet
+BEDLOAD_ALWAYS_INLINE void PairBedloadRestitution::reset_best(int i)
+{
+  best_tau[i] = kNoEvent;
+  best_partner[i] = -1.0;
+  best_index[i] = -1;
+}
+
+// f(p) for every partner p of atom c in the half list: those of its own list (a local
+// grain's) and the local grains whose lists hold it (the reverse list)
+template <class F> BEDLOAD_ALWAYS_INLINE void PairBedloadRestitution::for_each_partner(int c, F f)
+{
+  if (c < atom->nlocal)
+    for (int jj = 0; jj < list->numneigh[c]; jj++) f(list->firstneigh[c][jj] & NEIGHMASK);
+  for (int r = reverse_start[c]; r < reverse_start[c + 1]; r++) f(reverse_list[r]);
+}
+
 /* ----------------------------------------------------------------------
    a round after the first: the bests of the local grains as a search over all
    pairs would find them, from the pairs whose events changed. A pair's event
@@ -553,8 +570,6 @@ void PairBedloadRestitution::find_changed_events(int &rest_seen)
 {
   const int nlocal = atom->nlocal;
   const int nall = nlocal + atom->nghost;
-  const int *numneigh = list->numneigh;
-  int **firstneigh = list->firstneigh;
 
   changed_ghosts.clear();
   for (int j = nlocal; j < nall; j++)
@@ -573,30 +588,19 @@ void PairBedloadRestitution::find_changed_events(int &rest_seen)
     }
   };
   for (const std::vector<int> *changed_list : {&changed_local, &changed_ghosts})
-    for (const int c : *changed_list) {
-      if (c < nlocal)
-        for (int jj = 0; jj < numneigh[c]; jj++) partner_changed(firstneigh[c][jj] & NEIGHMASK, c);
-      for (int r = reverse_start[c]; r < reverse_start[c + 1]; r++)
-        partner_changed(reverse_list[r], c);
-    }
-  for (const int g : looking_again) {
-    best_tau[g] = kNoEvent;
-    best_partner[g] = -1.0;
-    best_index[g] = -1;
-  }
+    for (const int c : *changed_list)
+      for_each_partner(c, [&](int g) {
+        partner_changed(g, c);
+      });
+  for (const int g : looking_again) reset_best(g);
 
   // every pair of a grain that looks again; its partner, if local and keeping its best,
   // takes the event only if the pair changed
   for (const int g : looking_again) {
     const bool g_changed = changed[g] != 0.0;
-    for (int jj = 0; jj < numneigh[g]; jj++) {
-      const int j = firstneigh[g][jj] & NEIGHMASK;
-      consider_pair(g, j, true, j < nlocal && !recompute[j] && g_changed, rest_seen);
-    }
-    for (int r = reverse_start[g]; r < reverse_start[g + 1]; r++) {
-      const int i = reverse_list[r];
-      consider_pair(i, g, !recompute[i] && g_changed, true, rest_seen);
-    }
+    for_each_partner(g, [&](int p) {
+      consider_pair(g, p, true, p < nlocal && !recompute[p] && g_changed, rest_seen);
+    });
   }
   // the pairs of a changed ghost with local grains that keep their bests
   for (const int c : changed_ghosts)
@@ -649,9 +653,7 @@ void PairBedloadRestitution::compute(int eflag, int vflag)
         const int i = ilist[ii];
         recompute[i] = 0;
         changed[i] = 0.0;
-        best_tau[i] = kNoEvent;
-        best_partner[i] = -1.0;
-        best_index[i] = -1;
+        reset_best(i);
       }
       // each pair once, for both of its grains where local (a ghost's best is found by the
       // rank that owns it, from its own copy of the pair)

@@ -143,6 +143,8 @@ class PairBedloadRestitution : public Pair {
   void consider_pair(int i, int j, bool for_i, bool for_j, int &rest_seen);
   void build_reverse_neighbors();
   void find_changed_events(int &rest_seen);
+  void reset_best(int i);
+  template <class F> void for_each_partner(int c, F f);
   // the rounds after the first (find_changed_events): for atom j, the local grains whose
   // half list holds it; the local grains and ghosts the last round changed; the grains
   // that look for their best event again

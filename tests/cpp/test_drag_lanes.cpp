@@ -56,11 +56,6 @@ void load(DragLanes &lanes, int l, const Grain &g)
   }
 }
 
-template <class Law> constexpr bool drags()
-{
-  return !std::is_same<Law, BEDLOAD::DragOff>::value;
-}
-
 template <class Law> void expect_first_half_bitwise(const Law &law, int n, unsigned seed)
 {
   std::mt19937 rng(seed);
@@ -71,11 +66,11 @@ template <class Law> void expect_first_half_bitwise(const Law &law, int n, unsig
     grains[l] = random_grain(rng);
     load(lanes, l, grains[l]);
   }
-  BEDLOAD::first_half_lanes<drags<Law>()>(lanes, law, h, n);
+  BEDLOAD::first_half_lanes<BEDLOAD::drags<Law>()>(lanes, law, h, n);
   for (int l = 0; l < n; l++) {
     const Grain &g = grains[l];
-    const double lambda = drags<Law>() ? law.beta((g.flow - g.u).norm(), g.diameter) * g.inv_inertia
-                                       : 0.0;
+    const double lambda =
+        BEDLOAD::drags<Law>() ? law.beta((g.flow - g.u).norm(), g.diameter) * g.inv_inertia : 0.0;
     Vec3 dx, uh;
     BEDLOAD::relaxed_first_half(g.u, g.accel, g.flow, lambda, h, dx, uh);
     for (int k = 0; k < 3; k++) {
@@ -95,12 +90,12 @@ template <class Law> void expect_second_half_bitwise(const Law &law, int n, unsi
     grains[l] = random_grain(rng);
     load(lanes, l, grains[l]);
   }
-  BEDLOAD::second_half_lanes<drags<Law>()>(lanes, law, h, n);
+  BEDLOAD::second_half_lanes<BEDLOAD::drags<Law>()>(lanes, law, h, n);
   for (int l = 0; l < n; l++) {
     const Grain &g = grains[l];
     Vec3 u1;
     double beta = 0.0;
-    if (drags<Law>()) {
+    if (BEDLOAD::drags<Law>()) {
       beta = law.beta((g.flow - g.u).norm(), g.diameter);
       const Vec3 predicted =
           BEDLOAD::relaxed_velocity(g.u, g.accel, g.flow, beta * g.inv_inertia, h);
