@@ -660,7 +660,8 @@ template <class Flow, class Law, bool WEIGHT> void FixBedloadDrag::first_half()
   const int nlocal = (igroup == atom->firstgroup) ? atom->nfirst : atom->nlocal;
   const Flow profile = model<Flow>();
   const Law law = model<Law>();
-  BEDLOAD::DragLanes lanes;
+  BEDLOAD::DragLanes lanes{};    // zeroed once a call, for clang-analyzer, which does not
+                                 // follow the lane loops (none reads a lane before it writes it)
   int index[BEDLOAD::kDragLanes];
 
   const auto flow_at = [&](int j) {
@@ -695,7 +696,8 @@ template <class Flow, class Law, bool WEIGHT> void FixBedloadDrag::second_half()
   if (atom->nmax > nmax_state) grow_arrays(atom->nmax);
   const Flow profile = model<Flow>();
   const Law law = model<Law>();
-  BEDLOAD::DragLanes lanes;
+  BEDLOAD::DragLanes lanes{};    // zeroed once a call, for clang-analyzer, which does not
+                                 // follow the lane loops (none reads a lane before it writes it)
   int index[BEDLOAD::kDragLanes];
 
   Vec3 drag_sum = Vec3::Zero();
