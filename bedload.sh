@@ -18,6 +18,8 @@ set -euo pipefail
 repo=$(cd "$(dirname "$0")" && pwd)
 build="$repo/build"
 python=/usr/bin/python3
+# shellcheck source=scripts/lib.sh
+. "$repo/scripts/lib.sh"
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMP_NUM_THREADS=1
 
 build_package() {    # $1: --lint for the lint step's tools too
@@ -25,7 +27,7 @@ build_package() {    # $1: --lint for the lint step's tools too
   lammps_source=$("$repo/scripts/install-deps.sh" "$@")
   cmake -S "$repo" -B "$build" -DCMAKE_BUILD_TYPE=Release -DLAMMPS_SOURCE_DIR="$lammps_source" \
     >"$build.configure.log" 2>&1 || { cat "$build.configure.log"; exit 1; }
-  cmake --build "$build" -j "$(nproc)" >"$build.build.log" 2>&1 ||
+  cmake --build "$build" -j "$(build_jobs)" >"$build.build.log" 2>&1 ||
     { tail -60 "$build.build.log"; exit 1; }
 }
 
@@ -36,7 +38,7 @@ build_plugin_for() {
   cmake -S "$repo" -B "$build-$label" -DCMAKE_BUILD_TYPE=Release -DLAMMPS_SOURCE_DIR="$lammps_source" \
     -DBEDLOAD_WITH_INSTALLED_LAMMPS=OFF -DBEDLOAD_WITH_TESTS=OFF >"$build-$label.configure.log" 2>&1 ||
     { cat "$build-$label.configure.log"; exit 1; }
-  cmake --build "$build-$label" -j "$(nproc)" >"$build-$label.build.log" 2>&1 ||
+  cmake --build "$build-$label" -j "$(build_jobs)" >"$build-$label.build.log" 2>&1 ||
     { tail -60 "$build-$label.build.log"; exit 1; }
 }
 

@@ -69,7 +69,7 @@ if [ "$kind" = intree ] || [ ! -f "$build/obj/CMakeCache.txt" ]; then
   cmake -S "$cmake_src" -B "$build/obj" "${flags[@]}" >"$build/configure.log" 2>&1 ||
     { tail -40 "$build/configure.log" >&2; die "configuring LAMMPS failed ($build/configure.log)"; }
 fi
-cmake --build "$build/obj" -j "$(nproc)" >"$log" 2>&1 ||
+cmake --build "$build/obj" -j "$(build_jobs)" >"$log" 2>&1 ||
   { tail -40 "$log" >&2; die "building LAMMPS failed ($log)"; }
 ln -sfn "$build/obj" "$cache/lammps-build/$label-$kind"
 echo "$build/obj/lmp"

@@ -66,3 +66,9 @@ archive_stanza() {
     echo "Signed-By: /usr/share/keyrings/debian-archive-keyring.gpg"
   fi
 }
+
+# the number of build jobs: every core the machine has. nproc honours OMP_NUM_THREADS,
+# which bedload.sh sets to 1 for LAMMPS runs, so it is asked without it (BEDLOAD_JOBS overrides)
+build_jobs() {
+  echo "${BEDLOAD_JOBS:-$(env -u OMP_NUM_THREADS -u OMP_THREAD_LIMIT nproc)}"
+}

@@ -23,8 +23,9 @@ here=$(cd "$(dirname "$0")" && pwd)
 repo=$(cd "$here/.." && pwd -P)    # physical paths, as in compile_commands.json and git
 build=$(cd "${1:-$repo/build}" 2>/dev/null && pwd) ||
   { echo "lint: no build folder ${1:-$repo/build}: run ./bedload.sh build (or ./bedload.sh lint)" >&2; exit 2; }
-# (nproc honours OMP_NUM_THREADS, which bedload.sh sets to 1 for LAMMPS)
-jobs=${LINT_JOBS:-$(env -u OMP_NUM_THREADS -u OMP_THREAD_LIMIT nproc)}
+# shellcheck source=scripts/lib.sh
+. "$here/lib.sh"
+jobs=${LINT_JOBS:-$(build_jobs)}
 cd "$repo" || exit 2
 export LC_ALL=C.UTF-8    # subject lengths in characters, not bytes
 
