@@ -142,7 +142,8 @@ if(LAMMPS_FOUND)
   add_library(bedload SHARED ${BEDLOAD_STYLE_SOURCES}
     src/loaders/bedload_register.cpp
     src/loaders/bedload_hooks.cpp
-    src/loaders/bedload_capi.cpp)
+    src/loaders/bedload_capi.cpp
+    src/loaders/bedload_kernels_capi.cpp)
   target_include_directories(bedload PUBLIC src/USER-BEDLOAD src/loaders)
   # the installed headers first; the ones Debian leaves out from the matching source
   target_include_directories(bedload SYSTEM AFTER PUBLIC ${bedload_lammps_src})

@@ -6,11 +6,15 @@
 #   ./bedload.sh run     the main job: the five Table 1 runs, single and multi, to convergence,
 #                        with the report (results/report.md); --quick for a one-minute version,
 #                        other options: ./bedload.sh run --help
-#   ./bedload.sh test    the whole test suite: C++ unit tests (CTest) and pytest, through
-#                        lmp_bedload, `plugin load` (builds LAMMPS with PLUGIN) and an
-#                        in-tree LAMMPS build; then the plugin and in-tree runners and the
-#                        quick main job again on LAMMPS 4Feb2025 (LAMMPS builds are cached
-#                        outside the clone: scripts/build-lammps.sh)
+#   ./bedload.sh test    the standard suite (what CI runs): C++ unit tests (CTest) and every
+#                        pytest test but `validation`, through lmp_bedload, `plugin load`
+#                        (builds LAMMPS with PLUGIN) and an in-tree LAMMPS build; then the
+#                        tests marked lammps2025 (plugin and in-tree runners) and the quick
+#                        main job again on LAMMPS 4Feb2025 (LAMMPS builds are cached outside
+#                        the clone: scripts/build-lammps.sh)
+#   ./bedload.sh test-fast   CTest and the pytest tests marked fast, LAMMPS 29Sep2021 through
+#                        lmp_bedload only: a few minutes, for every edit
+#   ./bedload.sh validate    the long physics validations (pytest -m validation)
 #   ./bedload.sh build   dependencies and build only
 #   ./bedload.sh lint    the lint step (scripts/lint.sh: clang-format, clang-tidy, cppcheck,
 #                        commit subjects) on the build in build/, built first if needed
@@ -71,11 +75,11 @@ run_tests() {
   BEDLOAD_INTREE_LMP=$("$repo/scripts/build-lammps.sh" intree installed)
   export BEDLOAD_PLUGIN_LMP BEDLOAD_INTREE_LMP
   echo "== C++ unit tests (CTest)"
-  (cd "$build" && ctest --output-on-failure)
+  (cd "$build" && ctest --output-on-failure -j "$(build_jobs)")
   echo "== pytest (Debian's python3-pytest): lmp_bedload, plugin load, in-tree"
   cd "$repo"
   local status=0
-  BEDLOAD_REQUIRE_ALL_BUILDS=1 "$python" -m pytest "$@" || status=$?
+  BEDLOAD_REQUIRE_ALL_BUILDS=1 "$python" -m pytest -m "not validation" "$@" || status=$?
   pytest_status $status || exit 1
 
   # the same suite's plugin and in-tree runners, and the quick main job, on LAMMPS 4Feb2025
@@ -85,9 +89,10 @@ run_tests() {
   BEDLOAD_INTREE_LMP=$("$repo/scripts/build-lammps.sh" intree 4Feb2025)
   BEDLOAD_PLUGIN="$build-4Feb2025/bedloadplugin.so"
   export BEDLOAD_PLUGIN BEDLOAD_PLUGIN_LMP BEDLOAD_INTREE_LMP
-  echo "== pytest on LAMMPS 4Feb2025: the plugin and in-tree runners"
+  echo "== pytest on LAMMPS 4Feb2025: the tests marked lammps2025 (plugin and in-tree runners)"
   status=0
-  BEDLOAD_REQUIRE_ALL_BUILDS=1 "$python" -m pytest -k "plugin or intree" "$@" || status=$?
+  BEDLOAD_REQUIRE_ALL_BUILDS=1 "$python" -m pytest -m "lammps2025 and not validation" "$@" ||
+    status=$?
   pytest_status $status || exit 1
   echo "== the quick main job on LAMMPS 4Feb2025 (plugin load)"
   local out
@@ -98,6 +103,30 @@ run_tests() {
   rm -rf "$out"
 }
 
+run_fast_tests() {    # CTest and pytest -m fast, lmp_bedload only: no LAMMPS build
+  build_package
+  echo "== C++ unit tests (CTest)"
+  (cd "$build" && ctest --output-on-failure -j "$(build_jobs)")
+  echo "== pytest -m fast (lmp_bedload and in-process LAMMPS; other runners skipped)"
+  cd "$repo"
+  local status=0
+  "$python" -m pytest -m "fast and not lammps2025" "$@" || status=$?
+  pytest_status $status || exit 1
+}
+
+run_validations() {    # the long physics validations, on lmp_bedload
+  build_package
+  echo "== pytest -m validation (the long physics validations)"
+  cd "$repo"
+  local status=0
+  "$python" -m pytest -m validation "$@" || status=$?
+  if [ "$status" -eq 5 ]; then
+    echo "no test is marked validation yet"
+    return 0
+  fi
+  return "$status"
+}
+
 lammps_label() {    # the installed liblammps's version, for messages
   dpkg-query -W -f='${Version}' liblammps-dev 2>/dev/null || echo "(installed)"
 }
@@ -105,7 +134,9 @@ lammps_label() {    # the installed liblammps's version, for messages
 case "${1:-}" in
   run) shift; run_main_job "$@" ;;
   test) shift; run_tests "$@" ;;
+  test-fast) shift; run_fast_tests "$@" ;;
+  validate) shift; run_validations "$@" ;;
   build) build_package; echo "built: $build/lmp_bedload $build/libbedload.so $build/bedloadplugin.so" ;;
   lint) build_package --lint; exec "$repo/scripts/lint.sh" "$build" ;;
-  *) echo "usage: $0 run [--quick] [pipeline options] | test [pytest args] | build | lint" >&2; exit 2 ;;
+  *) echo "usage: $0 run [--quick] [pipeline options] | test [pytest args] | test-fast [pytest args] | validate [pytest args] | build | lint" >&2; exit 2 ;;
 esac

@@ -34,6 +34,11 @@ REPO = Path(__file__).resolve().parents[1]
 # from the clone's top folder, or after pip install -e . (README, The main job)
 
 from bedload import model, paths, pipeline, runner, stats  # noqa: E402
+from bedload.job import QUICK  # noqa: E402
+from bedload.layout import stage_dir  # noqa: E402
+from bedload.placement import place_grains, write_data  # noqa: E402
+from bedload.progress import Progress  # noqa: E402
+from bedload import readers  # noqa: E402
 
 FACTORS = (0.125, 0.25, 0.5, 1.0, 2.0, 4.0, 8.0)
 LOOP = re.compile(r"^Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps", re.M)
@@ -58,7 +63,7 @@ def run_multi(case, init, folder, factor, args, seed=0, options=None):
     variables.update(options or {})
     runner.run("lmp_bedload", paths.main_script(), variables=variables, timeout=3600,
                extra_args=("-log", str(folder / "log.lammps"), "-screen", "none"))
-    summary = stats.read_summary(folder / "summary.txt")
+    summary = readers.read_summary(folder / "summary.txt")
     profile = stats.coarsen(stats.online_profile(folder / "profile.txt"), 5)
     return {"factor": factor, "options": options or {}, "dt": summary["dt"], "cpu_s": loop_seconds(folder / "log.lammps"),
             "simulated_s": summary["stats_time"], "summary": summary,
@@ -90,19 +95,19 @@ def multi_starts(run, target_grains, base, seeds=(0, 1)):
     and the mean grain velocity, the MPM control volume holds about target_grains, placed
     by p(y) once per seed. Returns (case, grains, [init data files])."""
     case = model.case(run)
-    settings = replace(pipeline.QUICK, runs=(run,), single_grains=500, block=1.0, blocks=5,
+    settings = replace(QUICK, runs=(run,), single_grains=500, block=1.0, blocks=5,
                        spinup=1.0, tolerance=1e-12, dump_time=5.0, trace_time=0.0,
                        traced=2)
     import io
-    with pipeline.Progress(io.StringIO()) as progress:
+    with Progress(io.StringIO()) as progress:
         single = pipeline.single_stage(case, settings, base, progress)
     grains, length = model.control_volume(case, single["u_mean"], target_grains)
-    profile = stats.online_profile(pipeline.stage_dir(base, run, "single") / "profile.txt")
+    profile = stats.online_profile(stage_dir(base, run, "single") / "profile.txt")
     inits = []
     for seed in seeds:
-        placed = pipeline.place_grains(profile, case, grains, length, 1000 * run + seed)
+        placed = place_grains(profile, case, grains, length, 1000 * run + seed)
         init = base / f"init{seed}.data"
-        pipeline.write_data(init, case, placed, length, f"accuracy sweep run {run} seed {seed}")
+        write_data(init, case, placed, length, f"accuracy sweep run {run} seed {seed}")
         inits.append(init)
     return case, grains, inits
 

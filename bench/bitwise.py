@@ -23,7 +23,7 @@ import sys
 import tempfile
 from pathlib import Path
 
-from bedload import paths, runner
+from bedload import paths, runner  # noqa: E402
 
 REPO = paths.root()
 SHORT = {"blocks": 2, "min_blocks": 1, "block": 0.3, "spinup": 0.2, "grains": 150,

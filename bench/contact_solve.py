@@ -28,13 +28,11 @@ from pathlib import Path
 from types import SimpleNamespace
 
 REPO = Path(__file__).resolve().parents[1]
-# bedload and hard_cases: run as PYTHONPATH=python:tests/python /usr/bin/python3
-# bench/contact_solve.py from the clone's top folder (or after pip install -e ., with
-# PYTHONPATH=tests/python); accuracy_cost.py: bench/ is the script's folder
+# bedload: run as PYTHONPATH=python /usr/bin/python3 bench/contact_solve.py from the clone's
+# top folder (or after pip install -e .); accuracy_cost.py: bench/ is the script's folder
 
 import accuracy_cost as ac  # noqa: E402
-import hard_cases  # noqa: E402
-from bedload import paths, runner  # noqa: E402
+from bedload import invariants, paths, runner  # noqa: E402
 
 NEW = {"rounds": 10}    # run_multi's own default is rounds 1000
 OLD = {"rounds": 100, "solve": "no", "rest": 0}
@@ -83,7 +81,7 @@ def hard(out):
     case, grains, inits = ac.multi_starts(5, 2000, base, seeds=(0,))
     r = ac.run_multi(case, inits[0], base / "new_dt8", 8.0, SimpleNamespace(time=20.0),
                      options={**NEW, "dump_time": 0.1})
-    found = hard_cases.invariants(base / "new_dt8", grains)
+    found = invariants.invariants(base / "new_dt8", grains, case.d)
     s = found["summary"]
     result = {"grains": grains, "frames": found["frames"], "overlap_max": found["overlap_max"],
               "tolerance_missed": s["tolerance_missed"], "energy_fallbacks":
@@ -192,7 +190,7 @@ def dense(out):
                           variables=settings, timeout=3600,
                           extra_args=("-log", str(folder / "log.lammps"))).stdout
         seconds, steps, atoms = LOOP.findall(text)[-1]
-        from bedload.dump import read_frames
+        from bedload.readers import read_frames
         import numpy as np
         from scipy.spatial import cKDTree
         f = read_frames(folder / "landing3d.dump")[-1]

@@ -27,8 +27,9 @@ from pathlib import Path
 import numpy as np
 from matplotlib.figure import Figure
 
-from bedload import measured, model, reproduction, stats
-from bedload.layout import JobLayout
+from bedload import measured, model, reproduction  # noqa: E402
+from bedload.layout import JobLayout  # noqa: E402
+from bedload import readers  # noqa: E402
 
 MODES = ("single", "multi")
 MARKERS = {"single": "o", "multi": "s"}
@@ -52,7 +53,7 @@ def run_values(job, runs=model.RUNS, saltations=True):
             path = JobLayout(job).stage(case, mode).summary
             if not path.exists():
                 continue
-            s = stats.read_summary(path)
+            s = readers.read_summary(path)
             entry[mode] = {"hop_length_d": s["hop_length"] / case.d,
                            "hop_height_d": s["hop_height"] / case.d,
                            "hop_velocity": s["hop_length"] / s["hop_duration"] / scale,

@@ -28,6 +28,7 @@ REPO = Path(__file__).resolve().parents[1]
 # from the clone's top folder, or after pip install -e . (README, The main job)
 
 from bedload import model, runner, stats  # noqa: E402
+from bedload import readers  # noqa: E402
 
 SCENE = REPO / "bench" / "in.frozen_bed"
 LOOP = re.compile(r"^Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps", re.M)
@@ -52,10 +53,10 @@ def run_scene(folder, model_name, dt, time, young=1e9):
                           "out": folder, "bl_potentials": REPO / "potentials"},
                extra_args=("-log", str(folder / "log.lammps"), "-screen", "none"))
     loop = float(LOOP.findall((folder / "log.lammps").read_text())[-1][0])
-    block = stats.read_chunk_blocks(folder / "profile.txt")[-1]
+    block = readers.read_chunk_blocks(folder / "profile.txt")[-1]
     width = stats.bin_widths(block.coord)
     pdf = block.count / (block.count.sum() * width)
-    u_mean = stats.read_summary(folder / "summary.txt")["u_mean"]
+    u_mean = readers.read_summary(folder / "summary.txt")["u_mean"]
     return {"model": model_name, "dt": dt, "young": young, "time": time,
             "cpu_per_simulated_s": loop / time, "pdf": pdf.tolist(),
             "width": width.tolist(), "u_mean": u_mean}

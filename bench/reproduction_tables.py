@@ -14,8 +14,9 @@ import math
 from pathlib import Path
 
 
-from bedload import model, reproduction, stats
-from bedload.layout import JobLayout
+from bedload import model, reproduction  # noqa: E402
+from bedload.layout import JobLayout  # noqa: E402
+from bedload.results import plain  # noqa: E402
 
 MODES = ("single", "multi")
 # (figure, [(section, key, label, format)])
@@ -119,7 +120,7 @@ def main(argv=None):
         parser.error(f"no finished stage in {args.job}")
     print(tables(found, args.runs))
     if args.json:
-        Path(args.json).write_text(json.dumps(stats.plain(found), indent=1) + "\n")
+        Path(args.json).write_text(json.dumps(plain(found), indent=1) + "\n")
 
 
 if __name__ == "__main__":

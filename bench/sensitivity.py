@@ -44,9 +44,12 @@ from pathlib import Path
 REPO = Path(__file__).resolve().parents[1]
 # bedload from python/: run as PYTHONPATH=python /usr/bin/python3 bench/sensitivity.py
 
-from bedload import model, pipeline, reproduction, stats  # noqa: E402
+from bedload import model, pipeline, reproduction  # noqa: E402
 from bedload.job import Settings  # noqa: E402
 from bedload.layout import RunLayout, gz, stage_dir  # noqa: E402
+from bedload.progress import Progress  # noqa: E402
+from bedload import readers  # noqa: E402
+from bedload.results import plain  # noqa: E402
 
 DEFAULT_OUT = REPO / "bench" / "results" / "sensitivity"
 
@@ -138,7 +141,7 @@ def drop_heavy_files(directory):
 def stage_figures(directory, case, name, bed_rest):
     samplings = SAMPLINGS if name in TRACED_VARIANTS else {"package": SAMPLINGS["package"]}
     data = reproduction.StageData(directory)    # each file read once for every sampling
-    return {label: stats.plain(reproduction.stage_figures(data, case, sampling, bed_rest))
+    return {label: plain(reproduction.stage_figures(data, case, sampling, bed_rest))
             for label, sampling in samplings.items()}
 
 
@@ -201,7 +204,7 @@ def run_study(args):
             settings = traced if name in TRACED_VARIANTS else base
             if name != "baseline" and not VARIANTS[name].single and baseline_single is None:
                 directory = stage_dir(out / "baseline", case, "single")
-                baseline_single = (stats.read_summary(RunLayout(directory).summary),
+                baseline_single = (readers.read_summary(RunLayout(directory).summary),
                                    directory)
             if name == "seed":
                 settings = replace(settings, seed=settings.seed + 1000)
@@ -211,7 +214,7 @@ def run_study(args):
                 baseline_single = single
             results["variants"].setdefault(name, {})[str(run)] = figures
 
-    with pipeline.Progress(sys.stderr, 30.0) as progress, \
+    with Progress(sys.stderr, 30.0) as progress, \
             ThreadPoolExecutor(args.jobs or os.cpu_count() or 1) as pool:
         progress.expected = sum((2 if VARIANTS[n].single else 1) for n in names) * len(args.runs)
         # heaviest first (run 5: the smallest Eq. 7 step)

@@ -49,6 +49,7 @@ REPO = Path(__file__).resolve().parents[1]
 from bedload import datafile, model, pipeline, runner  # noqa: E402
 from bedload.job import Settings  # noqa: E402
 from bedload.layout import RunLayout, stage_dir  # noqa: E402
+from bedload.progress import Progress  # noqa: E402
 
 LOOP = re.compile(r"^Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms",
                   re.M)
@@ -177,7 +178,7 @@ def make_start(run, out, grains, single_grains, single_blocks):
     init = RunLayout(stage_dir(out, case, "multi")).init
     if init.exists():
         return init
-    with pipeline.Progress(sys.stderr, 30.0) as progress:
+    with Progress(sys.stderr, 30.0) as progress:
         progress.expected = 1
         summary = pipeline.single_stage(case, settings, out, progress)
     return pipeline.write_multi_start(case, settings, out, summary)

@@ -59,3 +59,25 @@ def style_count():
 def clear_hook_count():
     """How often the `clear` hook has re-registered the styles in this process."""
     return load_library().bedload_clear_hook_count()
+
+
+_KERNELS = {    # name: (restype, argtypes) of src/loaders/bedload_kernels_capi.cpp
+    "log_law_velocity": (ctypes.c_double, [ctypes.c_double] * 5),
+    "rest_speed": (ctypes.c_double, [ctypes.c_double] * 5),
+    "bed_row_surface": (ctypes.c_double, [ctypes.c_double] * 4 + [
+        ctypes.POINTER(ctypes.c_double), ctypes.c_long, ctypes.c_double, ctypes.c_double]),
+    "bed_row_centre": (None, [ctypes.c_double] * 4 + [
+        ctypes.POINTER(ctypes.c_double), ctypes.c_long, ctypes.c_long,
+        ctypes.POINTER(ctypes.c_double)]),
+    "pdf_l1_change": (ctypes.c_double, [ctypes.POINTER(ctypes.c_double)] * 2 + [ctypes.c_long]),
+    "weighted_profile_change": (ctypes.c_double,
+                                [ctypes.POINTER(ctypes.c_double)] * 3 + [ctypes.c_long]),
+}
+
+
+def kernel(name):
+    """The C++ kernel `name` of libbedload.so (bedload_kernel_<name>), typed for ctypes: the
+    functions the styles call, for checking bedload.physics against them."""
+    function = getattr(load_library(), f"bedload_kernel_{name}")
+    function.restype, function.argtypes = _KERNELS[name]
+    return function

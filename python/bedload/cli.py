@@ -14,6 +14,7 @@ for this command and the LAMMPS jobs it starts (bedload.paths).
 import argparse
 import os
 import sys
+from dataclasses import replace
 
 from . import __version__
 
@@ -31,6 +32,84 @@ def _locations():
     return parser
 
 
+def _bounded(kind, low, closed=True):
+    """An argparse type: a `kind` number >= low (> low when not closed)."""
+    def parse(text):
+        try:
+            value = kind(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(
+                f"must be {'an integer' if kind is int else 'a number'}, got {text!r}") from None
+        if value < low or (value == low and not closed):
+            raise argparse.ArgumentTypeError(
+                f"must be {'>=' if closed else '>'} {low:g}, got {text}")
+        return value
+    parse.__name__ = kind.__name__    # argparse names the type in its messages
+    return parse
+
+
+def add_arguments(parser):
+    """The main job's options (bedload run)."""
+    from . import model, runner
+    from .job import Settings
+    from .layout import DEFAULT_OUT, SCRIPT_FILES, JobLayout
+    parser.add_argument("--quick", action="store_true",
+                        help="small, short settings for tests (about a minute for all runs)")
+    parser.add_argument("--runs", type=int, nargs="+", choices=model.RUNS,
+                        help="Table 1 runs (default: all five, none with --case)")
+    parser.add_argument("--case", nargs="+", metavar="FILE",
+                        help="flume case files (.toml or .json, doc/main_job.md): run these "
+                             "cases (after the --runs given)")
+    parser.add_argument("--grains", type=_bounded(int, 1), help="stage 2 target grain count N")
+    parser.add_argument("--single-grains", type=_bounded(int, 1), help="stage 1 grain count")
+    parser.add_argument("--blocks", type=_bounded(int, 1), help="most blocks per stage")
+    parser.add_argument("--block", type=_bounded(float, 0, closed=False),
+                        help="block length (simulated s)")
+    parser.add_argument("--spinup", type=_bounded(float, 0),
+                        help="simulated s before the statistics start (default 1; rounded up "
+                             "to whole blocks)")
+    parser.add_argument("--seed", type=_bounded(int, 1),
+                        help=f"random seed: stage 1 creates its grains with SEED + R, stage 2 "
+                             f"places them with SEED + 100 R (R: the Table 1 run, 0 for other "
+                             f"cases; default {Settings.seed})")
+    parser.add_argument("--dump-interval", type=_bounded(float, 0, closed=False),
+                        metavar="T", help=f"simulated s between frames of "
+                                          f"{SCRIPT_FILES['dump']} (default "
+                                          f"{Settings.dump_time})")
+    parser.add_argument("--tolerance", type=_bounded(float, 0, closed=False),
+                        help="convergence tolerance")
+    parser.add_argument("--dt-factor", type=_bounded(float, 0, closed=False),
+                        help="time step as a multiple of Eq. 7")
+    parser.add_argument("--jobs", type=_bounded(int, 0),
+                        help="simultaneous jobs (default: one per core)")
+    parser.add_argument("--runner", choices=runner.RUNNERS, help="how LAMMPS is run")
+    parser.add_argument("--out", default=DEFAULT_OUT,
+                        help=f"output folder (default {DEFAULT_OUT})")
+    parser.add_argument("--no-report", action="store_true",
+                        help=f"skip report and figures ({JobLayout.results_csv.name} and "
+                             f"{JobLayout.results_json.name} are written all the same)")
+    return parser
+
+
+def settings_of(args):
+    """The Settings that the options of add_arguments ask for (CaseError for a bad case
+    file)."""
+    from . import cases
+    from .job import QUICK, Settings, job_cases
+    settings = QUICK if args.quick else Settings()
+    case_files = getattr(args, "case", None) or ()
+    runs = tuple(args.runs) if args.runs else (() if case_files else None)
+    changes = {"runs": runs, "cases": tuple(cases.read_case(path) for path in case_files),
+               "grains": args.grains, "single_grains": args.single_grains,
+               "blocks": args.blocks, "block": args.block, "spinup": args.spinup,
+               "seed": args.seed, "dump_time": args.dump_interval,
+               "tolerance": args.tolerance, "dt_factor": args.dt_factor, "jobs": args.jobs,
+               "runner": args.runner}
+    settings = replace(settings, **{k: v for k, v in changes.items() if v is not None})
+    job_cases(settings)    # names unique
+    return settings
+
+
 def parser():
     from . import model, pipeline
     from .layout import DEFAULT_OUT, JobLayout
@@ -42,7 +121,7 @@ def parser():
     commands = top.add_subparsers(dest="command", metavar="{run,report,case,paths}",
                                   required=True)
     locations = _locations()
-    pipeline.add_arguments(commands.add_parser(
+    add_arguments(commands.add_parser(
         "run", parents=[locations], help="the main job: Table 1 runs, single and multi, to "
         "convergence, then the report", description=pipeline.__doc__.split("\n\n")[0]))
     report = commands.add_parser("report", parents=[locations],
@@ -75,7 +154,9 @@ def main_job(settings, out, write_report=True):
     results and the report (bedload.report): what `bedload run` does."""
     import time
     from . import pipeline, report, runner
+    from . import results as results_module
     from .job import job_cases
+    from .progress import format_seconds
     from .layout import JobLayout
     from .paths import PathError
     try:
@@ -85,13 +166,13 @@ def main_job(settings, out, write_report=True):
     t0 = time.time()
     results = pipeline.run_all(settings, out)
     print(f"BEDLOAD main job: {2 * len(job_cases(settings))} stages in "
-          f"{pipeline.format_seconds(time.time() - t0)} (m:ss) with "
+          f"{format_seconds(time.time() - t0)} (m:ss) with "
           f"{settings.jobs or os.cpu_count()} jobs at a time")
     if write_report:
         path = report.write_report(out, settings, results)
         print(f"BEDLOAD report: {path}")
     else:
-        report.write_results(out, settings, results)
+        results_module.write_results(out, settings, results)
     where = JobLayout(out)
     print(f"BEDLOAD results: {where.results_csv}, {where.results_json}")
     report.print_table(results, settings)
@@ -99,18 +180,17 @@ def main_job(settings, out, write_report=True):
 
 
 def _run(args):
-    from . import pipeline
-    main_job(pipeline.settings_of(args), args.out, write_report=not args.no_report)
+    main_job(settings_of(args), args.out, write_report=not args.no_report)
     return 0
 
 
 def _report(args):
-    from . import report
+    from . import collect, report
     from .job import read_settings
     settings = read_settings(args.out)
     path = report.write_report(args.out, settings)
     print(f"BEDLOAD report: {path}")
-    report.print_table(report.read_results(args.out, settings), settings)
+    report.print_table(collect.read_results(args.out, settings), settings)
     return 0
 
 

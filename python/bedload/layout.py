@@ -18,7 +18,9 @@ script_variable); the script's defaults are the same names, so that it runs by h
 the same files, and the pipeline passes them all (RunLayout.variables).
 """
 
+import gzip
 import numbers
+import shutil
 from pathlib import Path
 
 from . import model
@@ -58,9 +60,22 @@ def case_name(case):
 
 
 def gz(path):
-    """The gzip-compressed copy of `path` (path + .gz), as bedload.pipeline.compress makes it."""
+    """The gzip-compressed copy of `path` (path + .gz), as compress makes it."""
     path = Path(path)
     return path.with_name(path.name + ".gz")
+
+
+def compress(path):
+    """Replace an event file by its gzip-compressed copy (gz); the readers
+    take both."""
+    path = Path(path)
+    if not path.exists():
+        return None
+    target = gz(path)
+    with open(path, "rb") as source, gzip.open(target, "wb", compresslevel=1) as sink:
+        shutil.copyfileobj(source, sink, 1 << 20)
+    path.unlink()
+    return target
 
 
 def either(path):

@@ -1,6 +1,6 @@
-"""The physical constants and closed forms of doc/model.md, for the pipeline and the report,
-and the flume case (`Case`): one set of material, fluid, flow and bed values, a Table 1 run
-(`case(run)`) or any other (`make_case(values)`; case files: bedload.cases).
+"""The flume case (`Case`): one set of material, fluid, flow and bed values, each checked
+by its Field, a Table 1 run (`case(run)`) or any other (`make_case(values)`; case files:
+bedload.cases). The closed forms a case's methods give are those of bedload.physics.
 
 The numbers come from potentials/bedload_reference.cgs (the file the input scripts
 include), so Python and LAMMPS read one source. CGS units throughout.
@@ -11,10 +11,10 @@ import re
 from dataclasses import dataclass, fields
 from pathlib import Path
 
-from . import paths
+from . import paths, physics
+from .physics import A3
 
 RUNS = (1, 2, 3, 4, 5)
-A3 = math.pi / 6.0    # volume shape factor of a sphere
 BEDS = ("regular", "random", "flat")      # fix bedload/wall's bed styles
 GRAIN_RESTITUTION = 0.8    # e_p = f_p of doc/model.md, section 3 (in.bedload's default too)
 
@@ -213,35 +213,35 @@ class Case:
     def taustar_computed(self):
         """u*^2 / ((s - 1) g d): 2.5-7.3 % above the table's label, run 2 the most
         (doc/model.md, section 5)."""
-        return self.ustar ** 2 / ((self.s - 1.0) * self.g * self.d)
+        return physics.shields_number(self.ustar, self.s, self.g, self.d)
 
     @property
     def dt_eq7(self):
-        """Eq. 7: u* dt / d = 3.17e-2 (1 - 2.09 tau* + 2.03 tau*^2), tau* the case's taustar
-        (Table 1: its label)."""
-        t = self.taustar
-        return 3.17e-2 * (1.0 - 2.09 * t + 2.03 * t * t) * self.d / self.ustar
+        """Eq. 7's time step (s) of the case's taustar (Table 1: its label)."""
+        return physics.eq7_time_step(self.taustar, self.d, self.ustar)
 
     def flow_velocity(self, y):
-        """Log law U(y) = (u*/kappa) ln(30 y / k_s) above k_s/30, 0 below (cm/s)."""
-        import numpy as np
-        y = np.asarray(y, dtype=float)
-        arg = np.maximum(30.0 * y / self.ks, 1.0)
-        return self.ustar / self.kappa * np.log(arg)
+        """The log law U(y) of the case's flow, y the height above the bed plane (cm/s):
+        fix bedload/drag's `flow log ustar kappa ks datum` (physics.log_law_velocity)."""
+        return physics.log_law_velocity(y, self.ustar, self.kappa, self.ks, self.datum)
+
+    def rest_speed(self):
+        """fix bedload/wall's `rest auto` threshold for the case's grains (cm/s)."""
+        return float(physics.rest_speed(self.g, self.s, self.cm, self.d))
 
     def rate_scale(self):
         """sqrt((s - 1) g d^3), the transport rate of q* = 1 (cm^2/s)."""
-        return math.sqrt((self.s - 1.0) * self.g * self.d ** 3)
+        return physics.rate_scale(self.s, self.g, self.d)
 
     def mpm_rate(self, taustar=None):
-        """Meyer-Peter & Mueller: q_B = 8 (tau* - 0.047)^1.5 sqrt((s-1) g d^3) (cm^2/s)."""
+        """Meyer-Peter & Mueller's q_B (cm^2/s) of tau* from u* unless `taustar` is given."""
         t = self.taustar_computed if taustar is None else taustar
-        return 8.0 * max(t - 0.047, 0.0) ** 1.5 * self.rate_scale()
+        return physics.mpm_rate(t, self.s, self.g, self.d)
 
     def wong_parker_rate(self, taustar=None):
-        """Wong & Parker (2006): q_B = 3.97 (tau* - 0.0495)^1.5 sqrt((s-1) g d^3) (cm^2/s)."""
+        """Wong & Parker's q_B (cm^2/s) of tau* from u* unless `taustar` is given."""
         t = self.taustar_computed if taustar is None else taustar
-        return 3.97 * max(t - 0.0495, 0.0) ** 1.5 * self.rate_scale()
+        return physics.wong_parker_rate(t, self.s, self.g, self.d)
 
     def grains_per_area(self, u_mean, taustar=None):
         """n = q_B / (A3 d^3 u_p): grains per unit bed area for the MPM rate (1/cm^2), of

@@ -15,28 +15,25 @@ mechanisms) starts from N grains placed by p(y) with velocities from u_p(y), v_p
 Both stages accumulate statistics in blocks and stop when fix bedload/converge finds
 p(y) and u_p(y) unchanged between blocks. Jobs run side by side, one per core; a
 progress display shows each one. The report follows (bedload.report; the files of a job
-and of its stages: bedload.layout).
+and of its stages: bedload.layout). This module runs the stages; stage 2's start is
+bedload.placement's, the display bedload.progress's, the options bedload.cli's.
 """
 
-import argparse
-import gzip
-import shutil
 import math
 import os
 import subprocess
 import sys
-import threading
 import time
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import replace
 from pathlib import Path
 
-import numpy as np
-
-from . import cases, datafile, layout, model, paths, runner, stats
-from .bed import BedPlane, BedRow
-from .job import QUICK, Settings, job_cases, write_settings
-from .layout import DEFAULT_OUT, SCRIPT_FILES, JobLayout, RunLayout, stage_dir
+from . import model, paths, runner
+from .job import job_cases, write_settings
+from .layout import RunLayout, compress, stage_dir
+from .placement import bed_of, place_grains, write_data
+from .progress import Job, Progress, format_seconds
+from .readers import read_summary
+from .stats import online_profile
 
 SAMPLE_EVERY = 10    # steps between samples of fix ave/chunk (in.bedload)
 
@@ -47,298 +44,6 @@ def steps_of(case, settings):
     block = SAMPLE_EVERY * max(1, round(settings.block / dt / SAMPLE_EVERY))
     spinup = block * math.ceil(settings.spinup / (block * dt) - 1e-9)
     return spinup, block, settings.blocks * block
-
-
-# -- stage 2 start: grains placed by p(y) -----------------------------------------------------
-
-def place_grains(profile, case, grains, length, seed, bed=None):
-    """(x, y, u, v) of `grains` grains: heights drawn from p(y), x uniform over the periodic
-    length, no grain overlapping another or the bed; velocities the single stage's mean
-    u_p(y), v_p(y) in the grain's bin. The bed (bedload.bed) is the case's, as bed_of gives
-    it; by default the regular bed or the flat one of the case's style (a random bed's
-    heights come from bed_of)."""
-    rng = np.random.default_rng(seed)
-    d = case.d
-    if bed is None:
-        if case.bed == "random":
-            raise ValueError("a random bed needs its bed grain heights (bed_of)")
-        bed = BedPlane() if case.bed == "flat" else BedRow.regular(length, d)
-    edges = profile.edges
-    weights = profile.pdf * np.diff(edges)
-    if weights.sum() <= 0:
-        raise ValueError("the single stage has an empty p(y): no grain to place by")
-    cdf = np.cumsum(weights) / weights.sum()
-    cells = {}
-    ncell = max(1, int(length // d))
-    placed = []
-
-    def free(x, y):
-        if bed.overlaps(x, y, d / 2):
-            return False
-        cx, cy = int(x // d) % ncell, int(y // d)
-        for i in (cx - 1, cx, cx + 1):
-            for j in (cy - 1, cy, cy + 1):
-                for (px, py) in cells.get((i % ncell, j), ()):
-                    dx = (x - px + length / 2) % length - length / 2
-                    if dx * dx + (y - py) ** 2 < d * d * (1 + 1e-9):
-                        return False
-        return True
-
-    for _ in range(grains):
-        for _attempt in range(100000):
-            b = min(int(np.searchsorted(cdf, rng.random(), side="right")), cdf.size - 1)
-            y = edges[b] + rng.random() * (edges[b + 1] - edges[b])
-            x = rng.random() * length
-            if free(x, y):
-                break
-        else:
-            raise RuntimeError(f"could not place grain {len(placed) + 1} of {grains} without "
-                               f"overlap in a length of {length} cm")
-        cells.setdefault((int(x // d) % ncell, int(y // d)), []).append((x, y))
-        placed.append((x, y, profile.u[b], profile.v[b]))
-    return np.array(placed)
-
-
-BED_SCRIPT = """# the bed of stage 2 (bedload.pipeline.bed_of): fix bedload/wall writes it
-units cgs
-dimension 2
-boundary p f p
-atom_style sphere
-region box block 0 {length!r} {low!r} {h!r} {zlo!r} {zhi!r}
-create_box 1 box
-fix bed all bedload/wall {bed} diameter {d!r} plane 0.0 restitution {e!r} {f!r} rest 0 &
-    bedfile {bedfile}
-run 0
-"""
-
-
-def bed_of(case, length, directory, runner_name="lmp_bedload"):
-    """The case's bed (bedload.bed) over the periodic length `length`, as fix bedload/wall
-    builds it in the stage's box: the flat one, the regular row, or a random row whose
-    heights come from the fix itself (a run of 0 steps in `directory` writing its bedfile),
-    so that Python does not repeat its random numbers."""
-    if case.bed == "flat":
-        return BedPlane()
-    if case.bed == "regular":
-        return BedRow.regular(length, case.d)
-    where = RunLayout(Path(directory).resolve())
-    where.bed_script.write_text(BED_SCRIPT.format(
-        length=length, low=-case.d, h=case.h, zlo=-case.d / 2, zhi=case.d / 2, d=case.d,
-        bed=f"random {case.bed_seed}", e=case.e, f=case.f, bedfile=where.bed_file))
-    runner.run(runner_name, where.bed_script)
-    return BedRow(case.d, np.loadtxt(where.bed_file, comments="#", ndmin=2)[:, 2])
-
-
-def write_data(path, case, placed, length, title):
-    """The data file of a stage 2 start: grains (x, y, u, v) of the case's diameter and
-    density in its box (0 to `length`, the bed's depth d below y = 0 to the lid h)."""
-    placed = np.asarray(placed, dtype=float).reshape(-1, 4)
-    d = case.d
-    box = ((0, length), (-d, case.h), (-d / 2, d / 2))
-    datafile.write_spheres(path, f"LAMMPS data file: {title}", box, placed[:, :2], d,
-                           case.s * case.rho, velocities=placed[:, 2:])
-
-
-# -- running jobs with a progress display -----------------------------------------------------
-
-class Job:
-    """One stage of one case: its LAMMPS variables and its progress, read from its log."""
-
-    def __init__(self, case, mode, directory, variables, total_steps, block_steps,
-                 spinup_steps):
-        self.case, self.mode, self.directory = case, mode, Path(directory)
-        self.files = RunLayout(self.directory)
-        self.variables = variables
-        self.total_steps, self.block_steps, self.spinup_steps = (total_steps, block_steps,
-                                                                 spinup_steps)
-        self.started = None
-        self.finished = None
-        self.step = 0
-
-    @property
-    def name(self):
-        label = (self.case.label if isinstance(self.case, model.Case) else
-                 f"run {self.case}" if isinstance(self.case, int) else str(self.case))
-        return f"{label} {self.mode}"
-
-    def poll(self):
-        """Current step from the last thermo line of the job's log.
-
-        Not lammps.formats.LogFile: it reads the whole log and keeps a run's thermo rows only
-        once the run has ended ("Loop time"), so it cannot follow a run in progress."""
-        log = self.files.log
-        try:
-            with open(log, "rb") as stream:
-                stream.seek(max(0, log.stat().st_size - 4000))
-                tail = stream.read().decode(errors="replace").splitlines()
-        except OSError:
-            return
-        for line in reversed(tail):
-            parts = line.split()
-            if len(parts) >= 3 and parts[0].isdigit():
-                self.step = int(parts[0])
-                return
-
-    @property
-    def steps(self):
-        return self.spinup_steps + self.total_steps
-
-    def fraction(self):
-        if self.finished:
-            return 1.0
-        return min(1.0, self.step / self.steps) if self.steps else 0.0
-
-    def status(self):
-        """"block K, at most M:SS left" once an estimate can be made, else ""."""
-        f = self.fraction()
-        if not self.started or self.finished or f <= 0.02:
-            return ""
-        block = max(0, (self.step - self.spinup_steps) // self.block_steps)
-        left = (time.time() - self.started) * (1 - f) / f
-        # the run stops at convergence, usually before its last block: an upper bound
-        return f"block {block}, at most {format_seconds(left)} left"
-
-    def describe(self):
-        text = f"{self.name}: {100 * self.fraction():3.0f}%"
-        status = self.status()
-        return f"{text} {status}" if status else text
-
-
-def format_seconds(seconds):
-    seconds = int(round(seconds))
-    return f"{seconds // 60}:{seconds % 60:02d}"
-
-
-def _tqdm():
-    """A tqdm.tqdm (Debian's python3-tqdm) whose bar_format may use {status}, the bar's
-    `status` text; None where python3-tqdm is not installed."""
-    try:
-        from tqdm import tqdm
-    except ImportError:
-        return None
-
-    class Bar(tqdm):
-        status = ""
-
-        @property
-        def format_dict(self):
-            return dict(super().format_dict, status=self.status)
-
-    return Bar
-
-
-class Progress:
-    """Every running job (run, stage, percent, block, time left: an upper bound, as a stage
-    stops at convergence) and the stages done. On a terminal, one tqdm bar per job under a
-    line of the stages done, refreshed every second; otherwise (a file, a pipe, or no
-    python3-tqdm) one plain line every `every` seconds. Finished stages print one line each."""
-
-    JOB_BAR = "{desc}: {percentage:3.0f}%|{bar:20}| {status}"
-    TOTAL_BAR = "{desc}: {n_fmt}/{total_fmt} stages done, {elapsed} elapsed"
-
-    def __init__(self, stream=sys.stderr, every=10.0):
-        self.stream, self.every = stream, every
-        self.jobs = []
-        self.done = 0
-        self._expected = 0
-        self.lock = threading.Lock()
-        self.stop = threading.Event()
-        self.tty = hasattr(stream, "isatty") and stream.isatty()
-        self.tqdm = _tqdm() if self.tty else None
-        self.bars = {}
-        self.total = None
-        self.t0 = time.time()
-        self.thread = threading.Thread(target=self._loop, daemon=True)
-
-    @property
-    def expected(self):
-        return self._expected
-
-    @expected.setter
-    def expected(self, count):
-        with self.lock:
-            self._expected = count
-            if self.total is not None:
-                self.total.total = count
-                self.total.refresh()
-
-    def __enter__(self):
-        if self.tqdm:
-            self.total = self.tqdm(total=self._expected, desc="BEDLOAD", file=self.stream,
-                                   bar_format=self.TOTAL_BAR, position=0, leave=True,
-                                   ncols=self._columns())
-        self.thread.start()
-        return self
-
-    def __exit__(self, *exc):
-        self.stop.set()
-        self.thread.join()
-        with self.lock:
-            for bar in self.bars.values():
-                bar.close()
-            self.bars.clear()
-            if self.total is not None:
-                self.total.close()
-
-    def add(self, job):
-        with self.lock:
-            self.jobs.append(job)
-            if self.tqdm:
-                self.bars[job] = self.tqdm(total=job.steps, desc=job.name, file=self.stream,
-                                           bar_format=self.JOB_BAR, leave=False,
-                                           ncols=self._columns())
-
-    def finish(self, job, message):
-        with self.lock:
-            self.jobs.remove(job)
-            self.done += 1
-            line = f"[{self.done}/{self._expected}] {message}"
-            if self.tqdm:
-                self.bars.pop(job).close()
-                self.tqdm.write(line, file=self.stream)
-                self.total.update(1)
-            else:
-                self.stream.write(line + "\n")
-                self.stream.flush()
-
-    @staticmethod
-    def _columns():
-        # the terminal's width; 100 where it says 0 (tqdm would drop bar_format then)
-        return shutil.get_terminal_size((100, 24)).columns
-
-    def _loop(self):
-        while not self.stop.wait(1.0 if self.tty else self.every):
-            self._show()
-
-    def _show(self):
-        with self.lock:
-            for job in self.jobs:
-                job.poll()
-            if self.tqdm:
-                for job, bar in self.bars.items():
-                    bar.n = min(job.step, bar.total)
-                    bar.status = job.status()
-                    bar.refresh()
-                self.total.refresh()
-                return
-            running = " | ".join(job.describe() for job in self.jobs)
-            if running:
-                self.stream.write(f"[{self.done}/{self._expected} done, "
-                                  f"{format_seconds(time.time() - self.t0)}] {running}\n")
-                self.stream.flush()
-
-
-def compress(path):
-    """Replace an event file by its gzip-compressed copy (bedload.layout.gz); the readers
-    take both."""
-    path = Path(path)
-    if not path.exists():
-        return None
-    target = layout.gz(path)
-    with open(path, "rb") as source, gzip.open(target, "wb", compresslevel=1) as sink:
-        shutil.copyfileobj(source, sink, 1 << 20)
-    path.unlink()
-    return target
 
 
 def run_job(job, settings, progress):
@@ -358,7 +63,7 @@ def run_job(job, settings, progress):
         raise RuntimeError(f"{job.name} failed: {' '.join(args)}\n{tail}\n{proc.stderr[-2000:]}")
     for path in files.compressed():
         compress(path)
-    summary = stats.read_summary(files.summary)
+    summary = read_summary(files.summary)
     summary["wall_seconds"] = job.finished - job.started
     files.wall_seconds.write_text(f"{summary['wall_seconds']:.3f}\n")
     progress.finish(job, f"{job.name}: {int(summary['grains'])} grains, "
@@ -406,7 +111,7 @@ def write_multi_start(case, settings, out, single_summary, taustar=None, single_
     multi.folder.mkdir(parents=True, exist_ok=True)
     u_mean = single_summary["u_mean"]
     grains, length = model.control_volume(case, u_mean, settings.grains, taustar=taustar)
-    profile = stats.online_profile(single.profile)
+    profile = online_profile(single.profile)
     bed = bed_of(case, length, multi.folder, settings.runner)
     placed = place_grains(profile, case, grains, length, settings.seed + 100 * case.seed_offset,
                           bed=bed)
@@ -446,74 +151,3 @@ def run_all(settings, out, stream=sys.stderr, progress_every=10.0):
     return results
 
 
-def _bounded(kind, low, closed=True):
-    """An argparse type: a `kind` number >= low (> low when not closed)."""
-    def parse(text):
-        try:
-            value = kind(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(
-                f"must be {'an integer' if kind is int else 'a number'}, got {text!r}") from None
-        if value < low or (value == low and not closed):
-            raise argparse.ArgumentTypeError(
-                f"must be {'>=' if closed else '>'} {low:g}, got {text}")
-        return value
-    parse.__name__ = kind.__name__    # argparse names the type in its messages
-    return parse
-
-
-def add_arguments(parser):
-    """The main job's options (bedload run)."""
-    parser.add_argument("--quick", action="store_true",
-                        help="small, short settings for tests (about a minute for all runs)")
-    parser.add_argument("--runs", type=int, nargs="+", choices=model.RUNS,
-                        help="Table 1 runs (default: all five, none with --case)")
-    parser.add_argument("--case", nargs="+", metavar="FILE",
-                        help="flume case files (.toml or .json, doc/main_job.md): run these "
-                             "cases (after the --runs given)")
-    parser.add_argument("--grains", type=_bounded(int, 1), help="stage 2 target grain count N")
-    parser.add_argument("--single-grains", type=_bounded(int, 1), help="stage 1 grain count")
-    parser.add_argument("--blocks", type=_bounded(int, 1), help="most blocks per stage")
-    parser.add_argument("--block", type=_bounded(float, 0, closed=False),
-                        help="block length (simulated s)")
-    parser.add_argument("--spinup", type=_bounded(float, 0),
-                        help="simulated s before the statistics start (default 1; rounded up "
-                             "to whole blocks)")
-    parser.add_argument("--seed", type=_bounded(int, 1),
-                        help=f"random seed: stage 1 creates its grains with SEED + R, stage 2 "
-                             f"places them with SEED + 100 R (R: the Table 1 run, 0 for other "
-                             f"cases; default {Settings.seed})")
-    parser.add_argument("--dump-interval", type=_bounded(float, 0, closed=False),
-                        metavar="T", help=f"simulated s between frames of "
-                                          f"{SCRIPT_FILES['dump']} (default "
-                                          f"{Settings.dump_time})")
-    parser.add_argument("--tolerance", type=_bounded(float, 0, closed=False),
-                        help="convergence tolerance")
-    parser.add_argument("--dt-factor", type=_bounded(float, 0, closed=False),
-                        help="time step as a multiple of Eq. 7")
-    parser.add_argument("--jobs", type=_bounded(int, 0),
-                        help="simultaneous jobs (default: one per core)")
-    parser.add_argument("--runner", choices=runner.RUNNERS, help="how LAMMPS is run")
-    parser.add_argument("--out", default=DEFAULT_OUT,
-                        help=f"output folder (default {DEFAULT_OUT})")
-    parser.add_argument("--no-report", action="store_true",
-                        help=f"skip report and figures ({JobLayout.results_csv.name} and "
-                             f"{JobLayout.results_json.name} are written all the same)")
-    return parser
-
-
-def settings_of(args):
-    """The Settings that the options of add_arguments ask for (CaseError for a bad case
-    file)."""
-    settings = QUICK if args.quick else Settings()
-    case_files = getattr(args, "case", None) or ()
-    runs = tuple(args.runs) if args.runs else (() if case_files else None)
-    changes = {"runs": runs, "cases": tuple(cases.read_case(path) for path in case_files),
-               "grains": args.grains, "single_grains": args.single_grains,
-               "blocks": args.blocks, "block": args.block, "spinup": args.spinup,
-               "seed": args.seed, "dump_time": args.dump_interval,
-               "tolerance": args.tolerance, "dt_factor": args.dt_factor, "jobs": args.jobs,
-               "runner": args.runner}
-    settings = replace(settings, **{k: v for k, v in changes.items() if v is not None})
-    job_cases(settings)    # names unique
-    return settings

@@ -36,9 +36,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import stats
-from .dump import DumpFile
-from .events import read_wall_events
+from . import readers, stats
+from .readers import DumpFile, read_wall_events
 from .layout import RunLayout, gz
 
 CONTACT_CHOICES = ("all", "no_rest", "airborne")
@@ -49,7 +48,6 @@ HOP_CHOICES = ("all", "saltations")
 SALTATION_HEIGHT = 1.5       # d: centre height above the bed plane of a saltation's top
 UPPER_LAYER = 1.5            # d: p(y)'s maximum above the bed layer is sought above this
 RESTING = 2                  # fix bedload/wall's per-atom state of a grain resting on the bed
-REST_LIFT = 0.01             # rest auto: the rebound would lift the grain by 1% of d
 PROFILE_BIN = 0.1            # bins of p(y), in d (in.bedload's)
 
 
@@ -76,8 +74,7 @@ def rest_speed(case, bed_rest="auto"):
     sqrt(2 g' 0.01 d), g' = g (s - 1)/(s + C_M) (doc/fix_bedload_wall.rst)."""
     if bed_rest != "auto":
         return float(bed_rest)
-    g_eff = case.g * (case.s - 1.0) / (case.s + case.cm)
-    return float(np.sqrt(2.0 * g_eff * REST_LIFT * case.d))
+    return case.rest_speed()
 
 
 def origin_height(case, sampling):
@@ -278,7 +275,7 @@ def velocity_profile_figures(profile, case, heights_d=(1.5, 3.0)):
         index = int(np.argmin(np.abs(profile.centres / case.d - h)))
         empty = profile.u is None or profile.pdf[index] == 0
         u = np.nan if empty else float(profile.u[index])    # no grain ever there
-        flow = float(case.flow_velocity(profile.centres[index] - case.datum))
+        flow = float(case.flow_velocity(profile.centres[index]))
         result[f"u_p_{h:g}d"] = u
         result[f"u_p_over_U_{h:g}d"] = u / flow if flow else np.nan
     result["u_p_mean"] = profile.mean_u()
@@ -323,7 +320,7 @@ class StageData:
 
     @property
     def summary(self):
-        return self._get("summary", lambda: stats.read_summary(self.files.summary))
+        return self._get("summary", lambda: readers.read_summary(self.files.summary))
 
     @property
     def wall_events(self):
@@ -349,7 +346,7 @@ class StageData:
         path = _written(self.files.collision_events)
         if not path.exists():
             return None
-        return self._get("collisions", lambda: stats.read_collision_events(path))
+        return self._get("collisions", lambda: readers.read_collision_events(path))
 
 
 def stage_figures(stage, case, sampling=Sampling(), bed_rest="auto"):

@@ -15,34 +15,20 @@ Offline: the same quantities recomputed from the dump and event files, on the sa
 Every PDF here is a probability density over its bins (counts / (in-range samples x bin
 width)), so it integrates to 1 over its range; `integral` checks it.
 
-Readers: fix ave/chunk files through lammps.formats.AvgChunkFile (python3-lammps) and the
-collision event file through numpy.loadtxt, with the checks they leave out; the others are
-our own where neither reads the layout (each says why).
+The files are read by bedload.readers; a malformed one raises its ReaderError.
 """
 
-import math
-import warnings
 from dataclasses import dataclass, field
-from pathlib import Path
 
 import numpy as np
-from lammps.formats import AvgChunkFile
 
-from .dump import DumpFile
-from .events import read_wall_events
+from .readers import (DumpFile, DumpFormatError, OutputFormatError, read_chunk_blocks,
+                      read_collision_events, read_vector_blocks, read_wall_events)
 
 # columns of fix bedload/wall's histogram array: quantity q has bin centres in column 2q-1
 # and densities in column 2q (doc/fix_bedload_wall.rst)
 WALL_QUANTITIES = ("u_in", "v_in", "u_out", "v_out", "angle_in", "angle_out", "hop_length",
                    "hop_height")
-COLLISION_COLUMNS = ("step", "time", "id_a", "id_b", "x", "y", "z", "ua", "va", "wa", "ub",
-                     "vb", "wb", "ua_after", "va_after", "wa_after", "ub_after", "vb_after",
-                     "wb_after")
-
-
-class StatsFormatError(ValueError):
-    """A LAMMPS output file does not have the layout its reader expects."""
-
 
 @dataclass
 class Pdf:
@@ -91,127 +77,6 @@ def histogram_pdf(samples, edges):
     return Pdf(0.5 * (edges[:-1] + edges[1:]), density, int(total))
 
 
-# -- LAMMPS output files ---------------------------------------------------------------------
-
-@dataclass
-class ChunkBlock:
-    step: int
-    coord: np.ndarray
-    count: np.ndarray        # averaged grains per bin
-    values: dict             # name -> per-bin mean
-
-
-def read_chunk_blocks(path):
-    """Every block of a fix ave/chunk file (one coordinate column): list of ChunkBlock.
-
-    Parsed by lammps.formats.AvgChunkFile; checked here for what it leaves out: a block
-    cut short (it keeps the rows it read), the number of coordinates."""
-    try:
-        data = AvgChunkFile(str(path))
-    except OSError:
-        raise
-    except Exception as error:    # AvgChunkFile raises Exception itself, and IndexError,
-        # ValueError or AssertionError from a malformed row
-        raise StatsFormatError(f"{path}: not a fix ave/chunk file with LAMMPS's header and "
-                               f"whole rows ({type(error).__name__}: {error})") from error
-    steps, chunks = data.timesteps, data.chunks
-    if not steps:
-        raise StatsFormatError(f"{path}: no blocks")
-    rows = [len(chunk["ncount"]) for chunk in chunks]
-    if min(rows) < len(steps):
-        raise StatsFormatError(f"{path}: block at step {steps[-1]} has "
-                               f"{sum(r == len(steps) for r in rows)} of {len(chunks)} rows")
-    if any(len(coord) != 1 for coord in chunks[0]["coord"]):
-        raise StatsFormatError(f"{path}: {len(chunks[0]['coord'][0])} coordinates per chunk, "
-                               f"expected one (bin/1d)")
-    names = [key for key in chunks[0] if key not in ("coord", "ncount", "id")]
-    coord = np.array([chunk["coord"] for chunk in chunks])[:, :, 0]    # (chunk, block)
-    count = np.array([chunk["ncount"] for chunk in chunks])
-    values = {name: np.array([chunk[name] for chunk in chunks]) for name in names}
-    return [ChunkBlock(step, coord[:, k], count[:, k],
-                       {name: column[:, k] for name, column in values.items()})
-            for k, step in enumerate(steps)]
-
-
-def read_vector_blocks(path):
-    """Every output of a fix ave/time file in mode vector: list of (step, array).
-
-    Our own: lammps.formats has no fix ave/time reader, and numpy.loadtxt reads one table,
-    not blocks with a "step rows" line before each (it parses each block's rows here)."""
-    lines = Path(path).read_text().splitlines()
-    blocks = []
-    k = 0
-    while k < len(lines):
-        line = lines[k].strip()
-        k += 1
-        if not line or line.startswith("#"):
-            continue
-        head = line.split()
-        if len(head) != 2:
-            raise StatsFormatError(f"{path}: line {k}: expected 'step rows', got {line[:50]!r}")
-        step, nrows = int(head[0]), int(head[1])
-        rows = lines[k:k + nrows]
-        if len(rows) < nrows:
-            raise StatsFormatError(f"{path}: output at step {step} has {len(rows)} of {nrows} "
-                                   f"rows")
-        blocks.append((step, np.loadtxt(rows, ndmin=2)[:, 1:]))
-        k += nrows
-    if not blocks:
-        raise StatsFormatError(f"{path}: no output")
-    return blocks
-
-
-def plain(value):
-    """A JSON value: numpy numbers as Python's, NaN as None; dicts (of figures, nested) key
-    by key, their keys as strings."""
-    if isinstance(value, dict):
-        return {str(k): plain(v) for k, v in value.items()}
-    if isinstance(value, np.generic):
-        value = value.item()
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    return value
-
-
-def read_summary(path):
-    """The `name value` lines the input script prints at the end (RunLayout.summary).
-
-    Our own: numpy.genfromtxt would make one column of strings of the values, as some are
-    words (mode single)."""
-    summary = {}
-    for line in Path(path).read_text().splitlines():
-        parts = line.split()
-        if len(parts) != 2:
-            continue
-        try:
-            summary[parts[0]] = float(parts[1])
-        except ValueError:
-            summary[parts[0]] = parts[1]
-    return summary
-
-
-def read_converge(path):
-    """fix bedload/converge's file: array of (step, block, pdf_change, profile_change, converged)."""
-    return np.loadtxt(path, comments="#", ndmin=2).reshape(-1, 5)
-
-
-def read_collision_events(path):
-    """fix bedload/collisions' event file (plain or .gz): dict of arrays keyed by
-    COLLISION_COLUMNS. Parsed by numpy.loadtxt, which opens .gz files itself."""
-    try:
-        with warnings.catch_warnings():    # a stage without collisions: no rows
-            warnings.filterwarnings("ignore", "loadtxt: input contained no data")
-            data = np.loadtxt(path, comments="#", ndmin=2)
-    except ValueError as error:
-        raise StatsFormatError(f"{path}: {error}") from error
-    if data.size == 0:
-        data = data.reshape(0, len(COLLISION_COLUMNS))
-    if data.shape[1] != len(COLLISION_COLUMNS):
-        raise StatsFormatError(f"{path}: rows of {data.shape[1]} values, expected "
-                               f"{len(COLLISION_COLUMNS)}")
-    return {name: data[:, k] for k, name in enumerate(COLLISION_COLUMNS)}
-
-
 # -- online statistics ----------------------------------------------------------------------
 
 @dataclass
@@ -257,7 +122,7 @@ def online_wall_pdfs(path):
     """The last output of fix bedload/wall's histogram array: dict quantity -> Pdf."""
     _, table = read_vector_blocks(path)[-1]
     if table.shape[1] < 2 * len(WALL_QUANTITIES):
-        raise StatsFormatError(f"{path}: {table.shape[1]} columns, expected 16")
+        raise OutputFormatError(f"{path}: {table.shape[1]} columns, expected 16")
     return {q: Pdf(table[:, 2 * k], table[:, 2 * k + 1]) for k, q in enumerate(WALL_QUANTITIES)}
 
 
@@ -303,7 +168,7 @@ def offline_profile(dump_path, edges, first_step=0, batches=10):
         usum += np.bincount(index[inside], weights=u[inside], minlength=nb)
         vsum += np.bincount(index[inside], weights=v[inside], minlength=nb)
     if not counts:
-        raise StatsFormatError(f"{dump_path}: no frames at or after step {first_step}")
+        raise OutputFormatError(f"{dump_path}: no frames at or after step {first_step}")
     counts = np.array(counts)
     total = counts.sum(axis=0)
     pdf = total / (total.sum() * width)
@@ -345,14 +210,24 @@ def l1_distance(a, b, width):
 # -- trajectories and one collision ----------------------------------------------------------
 
 def trajectories(trace_path, ids=None):
-    """dict id -> (time steps, xu, y, vx, vy) from the trace dump of in.bedload."""
+    """dict id -> rows (time step, xu, y, vx, vy) from the trace dump of in.bedload."""
+    dump = DumpFile(trace_path)
+    columns = ("id", "xu", "y", "vx", "vy")
+    try:
+        steps, data = dump.stacked(columns)    # the same traced grains in every frame
+    except DumpFormatError:
+        steps = None
     rows = {}
-    for frame in DumpFile(trace_path):
+    if steps is not None:
+        for k, atom in enumerate(data[0, :, 0].astype(int) if steps.size else ()):
+            if ids is None or atom in ids:
+                rows[int(atom)] = np.column_stack([steps, data[:, k, 1:]])
+        return rows
+    for frame in dump:    # grains came or went: frame by frame
         for k, atom in enumerate(frame["id"].astype(int)):
-            if ids is not None and atom not in ids:
-                continue
-            rows.setdefault(atom, []).append((frame.timestep, frame["xu"][k], frame["y"][k],
-                                              frame["vx"][k], frame["vy"][k]))
+            if ids is None or atom in ids:
+                rows.setdefault(int(atom), []).append(
+                    (frame.timestep,) + tuple(frame[c][k] for c in columns[1:]))
     return {atom: np.array(r) for atom, r in rows.items()}
 
 

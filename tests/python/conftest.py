@@ -10,12 +10,17 @@ import os
 import numpy as np
 import pytest
 
-# bedload first, before lammps (the clear hook); python/ is on pytest.ini's pythonpath
-import bedload  # noqa: F401
+# libbedload.so loaded first, before any LAMMPS instance (the clear hook); python/ is on
+# pytest.ini's pythonpath
+import bedload
 from bedload import paths, runner
 from scenes import D, G, NU, RHO, SIGMA_REL, DragScene  # noqa: F401 (the constants: also here)
 
 REPO = paths.root()    # the source tree: BEDLOAD_ROOT, else this clone
+try:
+    bedload.load_library()
+except OSError:    # not built: the tests that need it say so
+    pass
 
 
 def thermo_table(out):
@@ -102,3 +107,24 @@ def lammps_runner(request):
             pytest.fail(f"runner {request.param} is not built")
         pytest.skip(f"runner {request.param} is not built")
     return request.param
+
+
+# -- test tiers (pytest.ini's markers; CONTRIBUTING.md, "Running the tests") ----------------
+
+OTHER_LAMMPS_RUNNERS = ("plugin", "intree")    # what the LAMMPS 4Feb2025 pass runs again
+
+
+def pytest_collection_modifyitems(config, items):
+    """Markers that follow from a test's parameters, so that no parametrisation can forget
+    them: mpi for nprocs/ranks above 1, lammps2025 for the plugin and in-tree runners; then
+    fast for every test that is none of slow, mpi, validation."""
+    for item in items:
+        params = item.callspec.params if hasattr(item, "callspec") else {}
+        ranks = [v for k, v in params.items() if k in ("nprocs", "ranks") and
+                 isinstance(v, int)]
+        if any(r > 1 for r in ranks):
+            item.add_marker(pytest.mark.mpi)
+        if any(params.get(k) in OTHER_LAMMPS_RUNNERS for k in ("lammps_runner", "other")):
+            item.add_marker(pytest.mark.lammps2025)
+        if not any(item.get_closest_marker(m) for m in ("slow", "mpi", "validation")):
+            item.add_marker(pytest.mark.fast)

@@ -17,7 +17,7 @@ every step.
 
 import numpy as np
 
-import bedload  # (before lammps: the clear hook)
+import bedload  # bedload.lammps() loads libbedload.so before the instance (the clear hook)
 from bedload import datafile, model
 
 REFERENCE = model.read_reference()    # {name: value} of the bl_* numbers of the file

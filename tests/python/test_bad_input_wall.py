@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 from bedload import runner
-from bedload.events import read_wall_events
+from bedload.readers import read_wall_events
 from conftest import assert_clear_lammps_error
 from scenes import script
 

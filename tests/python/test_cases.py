@@ -1,6 +1,6 @@
 """The main job beyond Table 1 (issue 12): case files (bedload.cases, bedload.model.make_case),
 `bedload run --case`, --seed, --spinup and --dump-interval, the CSV and JSON results,
-the tqdm progress display, and the readers lammps.formats and numpy provide.
+the tqdm progress display, and the readers against reference parses.
 
 A case file's values are checked one by one (the message names the field, the value and
 its range); Table 1's runs are cases of the same kind, and a case file of run 3 gives the
@@ -25,11 +25,16 @@ import pytest
 from lammps.formats import LogFile
 
 from conftest import REPO
-from bedload import cases, cli, layout, model, pipeline, report, stats
-from bedload.dump import DumpFile
+from bedload import cases, cli, layout, model, pipeline
+from bedload.readers import DumpFile
 from bedload.job import read_settings
 from bedload.layout import JobLayout, RunLayout
 from scenes import REFERENCE, D, G, SIGMA_REL
+from bedload.cli import settings_of
+from bedload.job import QUICK, job_cases, write_settings
+from bedload.progress import Job, Progress
+from bedload import readers
+from bedload.results import RESULT_COLUMNS
 
 PACKAGE = Path(str(resources.files("bedload")))
 TINY = ("--quick", "--grains", "40", "--single-grains", "20", "--blocks", "2")
@@ -188,7 +193,7 @@ f = 0.40
 def stage_variables(settings, out):
     """The -var values of both stages of every case of the job, by case name."""
     found = {}
-    for case in pipeline.job_cases(settings):
+    for case in job_cases(settings):
         found[case.name] = [pipeline.make_job(case, mode, settings, out, {}).variables
                             for mode in layout.MODES]
     return found
@@ -199,8 +204,8 @@ def test_run3_as_a_case_file_gives_the_variables_of_runs_3(tmp_path, how):
     text = {"by hand": RUN3_BY_HAND, "written": cases.case_text(model.case(3)),
             "run only": "run = 3\n"}[how]
     path = write(tmp_path / "run3.toml", text)
-    table = pipeline.settings_of(run_args("--runs", "3"))
-    from_file = pipeline.settings_of(run_args("--case", str(path)))
+    table = settings_of(run_args("--runs", "3"))
+    from_file = settings_of(run_args("--case", str(path)))
     assert from_file.runs == () and len(from_file.cases) == 1
     expected = stage_variables(table, tmp_path)
     assert stage_variables(from_file, tmp_path) == expected
@@ -211,16 +216,16 @@ def test_run3_as_a_case_file_gives_the_variables_of_runs_3(tmp_path, how):
 def test_job_case_names_are_unique(tmp_path):
     path = write(tmp_path / "run3.toml", "run = 3\n")
     with pytest.raises(model.CaseError, match="two cases of the job are named 'run3'"):
-        pipeline.settings_of(run_args("--runs", "3", "--case", str(path)))
+        settings_of(run_args("--runs", "3", "--case", str(path)))
 
 
 def test_options_reach_the_settings_and_the_lammps_variables(tmp_path):
-    settings = pipeline.settings_of(run_args("--runs", "2", "--seed", "7", "--spinup", "0.3",
+    settings = settings_of(run_args("--runs", "2", "--seed", "7", "--spinup", "0.3",
                                              "--dump-interval", "0.02"))
     assert (settings.seed, settings.spinup, settings.dump_time) == (7, 0.3, 0.02)
     variables = stage_variables(settings, tmp_path)["run2"][0]
     assert (variables["seed"], variables["spinup"], variables["dump_time"]) == (9, 0.3, 0.02)
-    pipeline.write_settings(tmp_path, settings)
+    write_settings(tmp_path, settings)
     assert read_settings(tmp_path) == settings
     assert "seed 7\n" in JobLayout(tmp_path).settings.read_text()
 
@@ -244,7 +249,7 @@ def test_case_run_writes_results_csv_and_json(flume_job):
     with open(JobLayout(out).results_csv, newline="") as stream:
         reader = csv.DictReader(stream)
         rows = list(reader)
-    assert tuple(reader.fieldnames) == report.RESULT_COLUMNS
+    assert tuple(reader.fieldnames) == RESULT_COLUMNS
     for column in ("case", "mode", "grains", "hop_length_d", "hop_height_d", "u_p",
                    "collision_rate", "q_b", "q_mpm", "q_wong_parker", "d", "sigma_rel", "nu",
                    "ustar", "slope", "h", "e", "f", "e_p", "f_p", "bed", "bed_seed", "seed",
@@ -252,7 +257,7 @@ def test_case_run_writes_results_csv_and_json(flume_job):
         assert column in reader.fieldnames, column
     assert [(r["case"], r["mode"]) for r in rows] == [("flume", "single"), ("flume", "multi")]
     objects = json.loads(JobLayout(out).results_json.read_text())
-    assert [tuple(o) for o in objects] == [report.RESULT_COLUMNS] * 2
+    assert [tuple(o) for o in objects] == [RESULT_COLUMNS] * 2
     single, multi = objects
     assert single["grains"] == 20 and multi["grains"] > 0
     assert single["q_b"] is None and multi["q_b"] > 0 and single["collision_rate"] == 0
@@ -270,7 +275,7 @@ def test_case_run_reaches_lammps(flume_job):
     out, case, _ = flume_job
     for mode in layout.MODES:
         files = JobLayout(out).stage("flume", mode)
-        summary = stats.read_summary(files.summary)
+        summary = readers.read_summary(files.summary)
         assert (summary["case"], summary["run"]) == ("flume", 0)
         assert summary["ustar"] == pytest.approx(case.ustar, rel=1e-12)
         assert summary["taustar"] == pytest.approx(case.taustar, rel=1e-12)
@@ -315,7 +320,7 @@ def test_plain_progress_lines_when_not_a_terminal(flume_job):
 # -- --seed ----------------------------------------------------------------------------------
 
 def test_seed_changes_the_start_and_the_same_seed_reproduces_it(tmp_path):
-    settings = replace(pipeline.QUICK, runs=(1,), blocks=1, single_grains=20, grains=40,
+    settings = replace(QUICK, runs=(1,), blocks=1, single_grains=20, grains=40,
                        spinup=0.1, trace_time=0.1)
     for name, seed in (("a", 11), ("b", 11), ("c", 12)):
         pipeline.run_all(replace(settings, seed=seed), tmp_path / name, stream=io.StringIO())
@@ -341,13 +346,13 @@ class Terminal(io.StringIO):
 
 def test_progress_on_a_terminal_shows_tqdm_bars(tmp_path):
     pytest.importorskip("tqdm")
-    job = pipeline.Job(3, "multi", tmp_path, {}, total_steps=1000, block_steps=100,
+    job = Job(3, "multi", tmp_path, {}, total_steps=1000, block_steps=100,
                        spinup_steps=100)
     RunLayout(tmp_path).log.write_text("   Step Time v_N\n       0  0  100\n"
                                          "     550  0.4  100\n")
     job.started = __import__("time").time() - 10.0
     stream = Terminal()
-    with pipeline.Progress(stream) as progress:
+    with Progress(stream) as progress:
         progress.expected = 2
         progress.add(job)
         progress._show()
@@ -360,7 +365,7 @@ def test_progress_on_a_terminal_shows_tqdm_bars(tmp_path):
     assert "BEDLOAD: 1/2 stages done" in stream.getvalue()
 
 
-# -- readers: lammps.formats and numpy where they read our files ----------------------------
+# -- bedload.readers against reference parses of the same files (numpy.loadtxt, split) ------
 
 def chunk_blocks_by_rows(path):
     """Reference parse of a fix ave/chunk file: np.loadtxt over each block's rows."""
@@ -374,11 +379,11 @@ def chunk_blocks_by_rows(path):
     return blocks
 
 
-def test_chunk_reader_is_lammps_formats_and_equals_the_rows(flume_job):
+def test_chunk_reader_equals_the_rows_numpy_loadtxt_reads(flume_job):
     out, _, _ = flume_job
     for mode in layout.MODES:
         path = JobLayout(out).stage("flume", mode).profile
-        blocks = stats.read_chunk_blocks(path)
+        blocks = readers.read_chunk_blocks(path)
         reference = chunk_blocks_by_rows(path)
         assert len(blocks) == len(reference) >= 2
         for block, (step, table) in zip(blocks, reference):
@@ -389,22 +394,22 @@ def test_chunk_reader_is_lammps_formats_and_equals_the_rows(flume_job):
             assert np.array_equal(block.values["vy"], table[:, 4])
 
 
-def test_collision_reader_is_numpy_and_equals_the_values(flume_job, tmp_path):
+def test_collision_reader_equals_the_values_parsed_by_hand(flume_job, tmp_path):
     out, _, _ = flume_job
     path = layout.gz(JobLayout(out).stage("flume", "multi").collision_events)
-    events = stats.read_collision_events(path)
+    events = readers.read_collision_events(path)
     import gzip
     with gzip.open(path, "rt") as stream:
         values = " ".join(line for line in stream if not line.startswith("#")).split()
-    table = np.array(values, dtype=float).reshape(-1, len(stats.COLLISION_COLUMNS))
+    table = np.array(values, dtype=float).reshape(-1, len(readers.COLLISION_COLUMNS))
     assert table.shape[0] > 0
-    for k, name in enumerate(stats.COLLISION_COLUMNS):
+    for k, name in enumerate(readers.COLLISION_COLUMNS):
         assert np.array_equal(events[name], table[:, k]), name
     empty = write(tmp_path / "none.events", "# no collisions\n")
-    assert stats.read_collision_events(empty)["y"].shape == (0,)
+    assert readers.read_collision_events(empty)["y"].shape == (0,)
     cut = write(tmp_path / "cut.events", " ".join(["1"] * 19) + "\n" + "1 2 3\n")
-    with pytest.raises(stats.StatsFormatError, match="number of columns changed"):
-        stats.read_collision_events(cut)
+    with pytest.raises(readers.EventFormatError, match="collision row with 3 values, expected 19"):
+        readers.read_collision_events(cut)
 
 
 def test_progress_reads_the_log_itself_as_lammps_formats_waits_for_the_run_end(flume_job,
@@ -414,13 +419,13 @@ def test_progress_reads_the_log_itself_as_lammps_formats_waits_for_the_run_end(f
     out, _, _ = flume_job
     log = JobLayout(out).stage("flume", "single").log
     finished = LogFile(str(log))
-    job = pipeline.Job("flume", "single", log.parent, {}, 1, 1, 0)
+    job = Job("flume", "single", log.parent, {}, 1, 1, 0)
     job.poll()
     assert job.step == finished.runs[-1]["Step"][-1]
     text = log.read_text()
     partial = write(RunLayout(tmp_path).log, text[:text.rindex("Loop time")])
     in_progress = LogFile(str(partial))
     assert len(in_progress.runs) == len(finished.runs) - 1
-    job = pipeline.Job("flume", "single", tmp_path, {}, 1, 1, 0)
+    job = Job("flume", "single", tmp_path, {}, 1, 1, 0)
     job.poll()
     assert job.step == finished.runs[-1]["Step"][-1]

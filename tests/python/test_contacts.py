@@ -12,7 +12,7 @@ import pytest
 from scipy.spatial import cKDTree
 
 from bedload import runner
-from bedload.dump import read_frames
+from bedload.readers import read_frames
 from conftest import REPO, thermo_table
 from scenes import D, instance, script, sorted_by_id, write_data
 

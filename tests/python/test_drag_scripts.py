@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from bedload import runner
-from bedload.dump import read_frames
+from bedload.readers import read_frames
 from conftest import expect_lammps_error
 from scenes import D, instance, script, write_data
 

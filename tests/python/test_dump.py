@@ -1,4 +1,4 @@
-"""The dump reader (bedload.dump) against files LAMMPS itself wrote: text and .gz, changing
+"""The dump reader (bedload.readers.DumpFile) against files LAMMPS itself wrote: text and .gz, changing
 atom counts, lazy index, and specific errors for a truncated file and a wrong header."""
 
 import gzip
@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from bedload import runner
-from bedload.dump import DumpFile, DumpHeaderError, TruncatedDumpError, read_frames
+from bedload.readers import DumpFile, DumpHeaderError, TruncatedDumpError, read_frames
 from scenes import D, script, write_data
 
 SCRIPT = script("""dump txt all custom 10 out.dump id type x y vx vy

@@ -21,11 +21,11 @@ import math
 import numpy as np
 import pytest
 
-import hard_cases
-from bedload import model, paths, pipeline, runner
-from bedload.bed import BedRow
-from bedload.dump import DumpFile
+from bedload import invariants, model, paths, runner
+from bedload.physics import BedRow
+from bedload.readers import DumpFile
 from bedload.layout import RunLayout
+from bedload.placement import write_data as write_stage_data
 from scenes import C_RE, CM, D, DENSITY, G, RHO, SIGMA_REL
 
 SCRIPT = paths.main_script()
@@ -51,7 +51,7 @@ def run_case(folder, grains, **variables):
     settings.update(variables)
     runner.run("lmp_bedload", SCRIPT, variables=settings,
                extra_args=("-log", str(files.log), "-screen", "none"))
-    return hard_cases.invariants(folder, grains)
+    return invariants.invariants(folder, grains, D)
 
 
 def assert_stable(found, overlap=OVERLAP_TOLERANCE, rounds_cap=10):
@@ -92,7 +92,7 @@ def test_sheet_flow_tau_1_5_at_8x_the_eq7_step(tmp_path):
 def write_data(path, run, positions, length):
     """A data file of grains at rest at `positions`, box up to the run's water depth."""
     placed = [(x, y, 0.0, 0.0) for x, y in positions]
-    pipeline.write_data(path, model.case(run), placed, length, "BEDLOAD hard case")
+    write_stage_data(path, model.case(run), placed, length, "BEDLOAD hard case")
 
 
 def test_cluster_of_touching_grains_on_the_bed(tmp_path):

@@ -16,16 +16,19 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from conftest import expect_lammps_error
-from bedload import layout, model, paths, pipeline, report, runner, stats
-from bedload.bed import BedRow
-from bedload.dump import DumpFile
+from bedload import layout, model, paths, pipeline, readers, report, runner, stats
+from bedload.collect import collect
+from bedload.job import QUICK
 from bedload.layout import JobLayout, RunLayout
-from scenes import REFERENCE, D, G, SIGMA_REL, script
+from bedload.physics import BedRow
+from bedload.progress import Job, Progress
+from bedload.readers import DumpFile
+from conftest import expect_lammps_error
+from scenes import script
 
 SCRIPT = paths.main_script()
 POTENTIALS = paths.potentials()
-QUICK = pipeline.QUICK
+QUICK = QUICK
 
 
 @pytest.fixture(scope="module")
@@ -36,7 +39,7 @@ def run3(tmp_path_factory):
     settings = replace(QUICK, runs=(3,))
     results = pipeline.run_all(settings, out, stream=stream, progress_every=0.2)
     path = report.write_report(out, settings, results)
-    return out, results, report.collect(out, 3), path, stream.getvalue()
+    return out, results, collect(out, 3), path, stream.getvalue()
 
 
 def test_pipeline_writes_every_file_and_the_report(run3):
@@ -152,14 +155,14 @@ def test_progress_display_reports_each_stage(run3):
 def test_progress_line_gives_percent_block_and_time_left(tmp_path):
     """A job's progress comes from the thermo lines of its log: percent of the most steps,
     the block it is in, and an upper bound of the time left."""
-    job = pipeline.Job(3, "multi", tmp_path, {}, total_steps=1000, block_steps=100,
+    job = Job(3, "multi", tmp_path, {}, total_steps=1000, block_steps=100,
                        spinup_steps=100)
     RunLayout(tmp_path).log.write_text(
         "thermo_style custom step time v_N\n   Step Time v_N\n       0  0  100\n"
         "     550  0.4  100\n")
     job.started = __import__("time").time() - 10.0
     stream = io.StringIO()
-    progress = pipeline.Progress(stream, every=0.05)
+    progress = Progress(stream, every=0.05)
     progress.expected = 2
     with progress:
         progress.add(job)
@@ -178,7 +181,7 @@ def singles(tmp_path_factory):
     out = tmp_path_factory.mktemp("singles")
     settings = QUICK
     from concurrent.futures import ThreadPoolExecutor
-    with pipeline.Progress(io.StringIO()) as progress, ThreadPoolExecutor(2) as pool:
+    with Progress(io.StringIO()) as progress, ThreadPoolExecutor(2) as pool:
         progress.expected = 5
         jobs = {run: pool.submit(pipeline.single_stage, model.case(run), settings, out, progress)
                 for run in model.RUNS}
@@ -252,7 +255,7 @@ def test_input_script_runs_unchanged_with_every_runner(lammps_runner, tmp_path):
     files = RunLayout(tmp_path)
     proc = runner.run(lammps_runner, SCRIPT, variables=small_variables(tmp_path),
                       extra_args=("-log", str(files.log), "-screen", "none"))
-    summary = stats.read_summary(files.summary)
+    summary = readers.read_summary(files.summary)
     assert summary["grains"] == 40 and summary["mode"] == "multi"
     assert summary["dt"] == pytest.approx(model.case(4).dt_eq7, rel=1e-12)
     assert summary["collisions"] > 0 and summary["contacts"] > 0
@@ -276,7 +279,7 @@ def test_input_script_runs_from_python(tmp_path):
         assert lmp.get_natoms() == 40
     finally:
         lmp.close()
-    summary = stats.read_summary(RunLayout(tmp_path).summary)
+    summary = readers.read_summary(RunLayout(tmp_path).summary)
     assert summary["collisions"] == 0 and summary["hops"] > 0
 
 
@@ -285,27 +288,27 @@ def test_time_step_is_eq7_unless_overridden(tmp_path):
     factor.mkdir()
     runner.run("lmp_bedload", SCRIPT, variables=small_variables(factor, mode="single",
                                                                 dt_factor=4))
-    assert stats.read_summary(RunLayout(factor).summary)["dt"] == pytest.approx(
+    assert readers.read_summary(RunLayout(factor).summary)["dt"] == pytest.approx(
         4 * model.case(4).dt_eq7, rel=1e-12)
     explicit = tmp_path / "explicit"
     explicit.mkdir()
     runner.run("lmp_bedload", SCRIPT, variables=small_variables(explicit, mode="single",
                                                                 dt=2.5e-4))
-    assert stats.read_summary(RunLayout(explicit).summary)["dt"] == 2.5e-4
+    assert readers.read_summary(RunLayout(explicit).summary)["dt"] == 2.5e-4
 
 
 def test_converge_stops_the_run_and_reports_the_changes(tmp_path):
     runner.run("lmp_bedload", SCRIPT, variables=small_variables(
         tmp_path, mode="single", blocks=50, tolerance=0.05, grains=200))
     files = RunLayout(tmp_path)
-    summary = stats.read_summary(files.summary)
-    table = stats.read_converge(files.converge)
+    summary = readers.read_summary(files.summary)
+    table = readers.read_converge(files.converge)
     assert summary["converged"] == 1
     assert summary["blocks"] < 49          # stopped before the 50 blocks asked for
     assert table[-1, 4] == 1 and np.all(table[:-2, 4] == 0)
     assert np.all(table[-2:, 2] < 0.05) and np.all(table[-2:, 3] < 0.05)
     # the changes it reports are those of the fix ave/chunk blocks it read
-    blocks = stats.read_chunk_blocks(files.profile)
+    blocks = readers.read_chunk_blocks(files.profile)
     for row in table:
         k = int(row[1])
         new, old = blocks[k], blocks[k - 1]
@@ -384,27 +387,12 @@ def test_chunk_reader_rejects_a_cut_block(run3, tmp_path):
     text = JobLayout(out).stage(3, "single").profile.read_text().splitlines()
     cut = tmp_path / "cut_profile.txt"
     cut.write_text("\n".join(text[:-3]) + "\n")
-    with pytest.raises(stats.StatsFormatError, match="rows"):
-        stats.read_chunk_blocks(cut)
+    with pytest.raises(readers.OutputFormatError, match="rows"):
+        readers.read_chunk_blocks(cut)
     bad = tmp_path / "bad.txt"
     bad.write_text("# Chunk Coord1 Ncount vx\n1 2\n")
-    with pytest.raises(stats.StatsFormatError, match="not a fix ave/chunk file"):
-        stats.read_chunk_blocks(bad)
-
-
-def test_model_rates_match_their_formulas():
-    case = model.case(1)
-    ustar, label, kappa = REFERENCE["ustar_1"], REFERENCE["taustar_1"], REFERENCE["kappa"]
-    t = ustar ** 2 / ((SIGMA_REL - 1) * G * D)
-    scale = math.sqrt((SIGMA_REL - 1) * G * D ** 3)
-    assert case.taustar_computed == pytest.approx(t, rel=1e-12)
-    assert case.mpm_rate() == pytest.approx(8 * (t - 0.047) ** 1.5 * scale, rel=1e-12)
-    assert case.wong_parker_rate() == pytest.approx(3.97 * (t - 0.0495) ** 1.5 * scale, rel=1e-12)
-    assert case.dt_eq7 == pytest.approx(
-        3.17e-2 * (1 - 2.09 * label + 2.03 * label ** 2) * D / ustar)
-    # k_s = d: U(d) = (u*/kappa) ln 30
-    assert float(case.flow_velocity(D)) == pytest.approx(ustar / kappa * math.log(30), rel=1e-12)
-    assert float(case.flow_velocity(0.001)) == 0.0
+    with pytest.raises(readers.OutputFormatError, match="not a fix ave/chunk file"):
+        readers.read_chunk_blocks(bad)
 
 
 def test_pipeline_takes_a_relative_output_folder(tmp_path, monkeypatch):

@@ -16,9 +16,12 @@ from pathlib import Path
 import pytest
 
 import bedload
-from bedload import paths, pipeline, report, runner
+from bedload import paths, report, runner
 from bedload.job import read_settings
 from bedload.layout import JobLayout
+from bedload.job import QUICK, write_settings
+from bedload.provenance import first_log, git_commit
+from bedload.readers import log_version
 
 REPO = paths.root()
 PACKAGE = Path(str(resources.files("bedload")))
@@ -66,31 +69,31 @@ def test_pyproject_takes_the_version_and_the_command_from_the_package():
 def test_report_preamble_names_bedload_git_and_lammps_versions(tmp_path):
     log = tmp_path / "log.lammps"
     log.write_text(LOG_START)
-    text = "\n".join(report.preamble(pipeline.QUICK, log, commit="abc1234-dirty"))
+    text = "\n".join(report.preamble(QUICK, log, commit="abc1234-dirty"))
     assert f"BEDLOAD {bedload.__version__} (git abc1234-dirty)" in text
     assert "on LAMMPS (29 Sep 2021 - Update 2)" in text    # as the log's first line
-    assert report.lammps_version(log) == "29 Sep 2021 - Update 2"
+    assert log_version(log) == "29 Sep 2021 - Update 2"
 
 
 def test_report_versions_unknown_without_log_or_git(tmp_path):
     (tmp_path / "log.lammps").write_text("not a LAMMPS log\n")
-    assert report.lammps_version(tmp_path / "log.lammps") is None
-    assert report.lammps_version(tmp_path / "missing.log") is None
-    assert report.git_commit(tmp_path) == "unknown"
-    assert "LAMMPS (version unknown)" in "\n".join(report.preamble(pipeline.QUICK, None, commit="x"))
+    assert log_version(tmp_path / "log.lammps") is None
+    assert log_version(tmp_path / "missing.log") is None
+    assert git_commit(tmp_path) == "unknown"
+    assert "LAMMPS (version unknown)" in "\n".join(report.preamble(QUICK, None, commit="x"))
 
 
 def test_first_log_is_found_in_a_main_job_folder(tmp_path):
     files = JobLayout(tmp_path).stage(3, "single")
     files.folder.mkdir(parents=True)
     files.log.write_text(LOG_START)
-    assert report.first_log(tmp_path, (1, 3)) == files.log
-    assert report.first_log(tmp_path, (1,)) is None
+    assert first_log(tmp_path, (1, 3)) == files.log
+    assert first_log(tmp_path, (1,)) is None
 
 
 def test_settings_file_round_trip(tmp_path):
-    settings = replace(pipeline.QUICK, runs=(3,), runner="plugin", tolerance=0.005)
-    pipeline.write_settings(tmp_path, settings)
+    settings = replace(QUICK, runs=(3,), runner="plugin", tolerance=0.005)
+    write_settings(tmp_path, settings)
     assert read_settings(tmp_path) == settings
     with pytest.raises(paths.PathError, match="no main job ran there"):
         read_settings(tmp_path / "nothing")

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from bedload import runner
-from bedload.dump import read_frames
+from bedload.readers import read_frames
 from conftest import closing_factory, expect_lammps_error, thermo_table
 from scenes import (D, NU, RHO, LammpsScene, instance, script, sorted_by_id,
                     write_data)

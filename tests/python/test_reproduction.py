@@ -16,9 +16,11 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from bedload import measured, model, paths, pipeline, reproduction, runner, stats
+from bedload import measured, model, paths, pipeline, reproduction, runner
 from bedload.layout import RunLayout
 from scenes import D
+from bedload.job import QUICK
+from bedload import readers
 
 SCRIPT = paths.main_script()
 POTENTIALS = paths.potentials()
@@ -84,13 +86,13 @@ def test_input_script_passes_datum_width_and_rest_to_the_styles(tmp_path):
     wide = run_stage(tmp_path, "wide", width=2 * D)
     high = run_stage(tmp_path, "high", datum=0.25 * D)
     rest = run_stage(tmp_path, "rest", bed_rest=5.0)
-    s_base, s_wide = (stats.read_summary(RunLayout(o).summary) for o in (base, wide))
+    s_base, s_wide = (readers.read_summary(RunLayout(o).summary) for o in (base, wide))
     for key in ("hop_length", "hop_height", "u_mean", "contacts"):
         assert s_wide[key] == s_base[key], key
     assert s_wide["q_b"] == pytest.approx(s_base["q_b"] * math.pi / 4, rel=1e-12)
     log_high = RunLayout(high).log.read_text()
     assert f"flow log 15.6 0.4 0.5 {0.25 * D:g}" in log_high
-    s_high = stats.read_summary(RunLayout(high).summary)
+    s_high = readers.read_summary(RunLayout(high).summary)
     assert s_high["u_mean"] < s_base["u_mean"]    # a higher datum: slower flow at every height
     log_rest = RunLayout(rest).log.read_text()
     assert log_rest.count("rest 5.0") >= 2
@@ -104,11 +106,11 @@ def test_sampling_rejects_an_unknown_choice():
         reproduction.Sampling(contacts="some")
 
 
-def test_rest_speed_is_the_wall_rest_auto_threshold():
-    """sqrt(2 g' 0.01 d), g' = g (s - 1)/(s + C_M): 2.249 cm/s for the reference grain."""
+def test_rest_speed_is_the_case_threshold_unless_given():
+    """rest auto's threshold is the case's (checked against the wall's kernel in
+    test_physics.py); a number given instead is taken as it is."""
     case = model.case(1)
-    g_eff = 980.0 * 1.6 / 3.1
-    assert reproduction.rest_speed(case) == pytest.approx(math.sqrt(2 * g_eff * 0.005), 1e-12)
+    assert reproduction.rest_speed(case) == case.rest_speed() > 0
     assert reproduction.rest_speed(case, 3.0) == 3.0
 
 
@@ -213,7 +215,7 @@ def test_step_end_velocities_bracket_each_contact(stages, mode):
     assert rows.size > 50
     assert np.mean(v0 < 0) > 0.95 and np.mean(v1 > 0) > 0.9
     if mode == "single":
-        dt = stats.read_summary(files.summary)["dt"]
+        dt = readers.read_summary(files.summary)["dt"]
         accel = 2000.0    # cm/s^2: above submerged weight plus drag at these slips
         assert np.all(np.abs(contacts["v_in"][rows] - v0) < accel * dt)
     step_ends = reproduction.stage_figures(stages[mode], case,
@@ -274,11 +276,11 @@ def test_transport_stage_and_the_fits_scale_as_published():
 def test_flume_comparison_draws_the_runs_against_the_fits(tmp_path):
     import flume_comparison
     out = tmp_path / "job"
-    settings = replace(pipeline.QUICK, runs=(2, 4))
+    settings = replace(QUICK, runs=(2, 4))
     pipeline.run_all(settings, out, stream=io.StringIO())
     values = flume_comparison.run_values(out, runs=(2, 4))
     case = model.case(4)
-    summary = stats.read_summary(out / "run4" / "multi" / "summary.txt")
+    summary = readers.read_summary(out / "run4" / "multi" / "summary.txt")
     assert values[4]["stage"] == pytest.approx(case.taustar_computed / 0.03 - 1)
     assert values[4]["multi"]["hop_velocity"] == pytest.approx(
         summary["hop_length"] / summary["hop_duration"] / measured.velocity_scale(case))

@@ -9,9 +9,8 @@ import numpy as np
 import pytest
 
 from bedload import runner
-from bedload.bed import BedPlane, BedRow
-from bedload.dump import read_frames
-from bedload.events import read_wall_events
+from bedload.physics import BedPlane, BedRow
+from bedload.readers import read_bedfile, read_frames, read_wall_events
 from conftest import closing_factory, expect_lammps_error
 from scenes import D, G, NU, RHO, SIGMA_REL, LammpsScene, instance, script, sorted_by_id
 
@@ -156,7 +155,7 @@ def test_dropped_grain_comes_to_rest_and_stays(bed, style):
     assert np.all(v == 0.0)
     # bounded: a handful of bounces, not infinitely many
     assert b.vector(0) < 30
-    # where bedload.bed puts a grain touching the bed
+    # where bedload.physics puts a grain touching the bed
     assert rest_y == pytest.approx(float(surface_height(np.array([rest_x]), style)[0]), rel=1e-9)
     if style == "regular":    # in the pocket between two bed grains
         assert rest_y == pytest.approx(math.sqrt(0.75) * D, rel=1e-9)
@@ -270,20 +269,44 @@ def test_random_bed_reproducible_identical_across_ranks_with_sigma_d_over_3(tmp_
     assert not np.array_equal(np.loadtxt(other / "bed.txt")[:, 2], heights[0])
 
 
-def test_the_python_bed_is_the_bed_of_the_fix(tmp_path):
-    """bedload.bed, the bed of the pipeline and of these tests, against the bed grain centres
-    fix bedload/wall writes (bedfile): the regular row, and a random one with its heights."""
-    for style in ("regular", "random 4242"):
-        folder = tmp_path / style.split()[0]
-        folder.mkdir()
-        (folder / "in.bed").write_text(RANDOM.replace("random 4242", style))
-        runner.run("lmp_bedload", folder / "in.bed")
-        written = np.loadtxt(folder / "bed.txt")
-        row = BedRow.regular(1000, D) if style == "regular" else BedRow(D, written[:, 2])
-        assert row.count == len(written) == 2000
-        x, y = row.centre(written[:, 0].astype(int))
-        np.testing.assert_array_equal(x, written[:, 1])
-        np.testing.assert_array_equal(y, written[:, 2])
+def test_the_python_regular_bed_is_the_bed_of_the_fix(tmp_path):
+    """bedload.physics's regular row, made in Python alone, against the bed grain centres
+    fix bedload/wall writes (bedfile)."""
+    folder = tmp_path / "regular"
+    folder.mkdir()
+    (folder / "in.bed").write_text(RANDOM.replace("random 4242", "regular"))
+    runner.run("lmp_bedload", folder / "in.bed")
+    index, x_written, y_written, diameter = read_bedfile(folder / "bed.txt")
+    row = BedRow.regular(1000, D)
+    assert row.count == len(index) == 2000 and diameter == D
+    x, y = row.centre(index)
+    np.testing.assert_array_equal(x, x_written)
+    np.testing.assert_array_equal(y, y_written)
+
+
+def test_the_python_random_bed_surface_is_where_the_fix_finds_contacts(bed, tmp_path):
+    """The random row of bedload.physics, from the heights the fix writes, against the
+    fix's own contact detection: grains falling straight down without drag touch the bed
+    where BedRow.surface says (contact centres are exact for straight-line motion), and
+    its centres x are those the fix writes."""
+    bedfile = tmp_path / "bed.txt"
+    xs = [0.13 + 0.47 * i for i in range(21)]
+    b = bed(f"random 4242 diameter {D} restitution 0.7 0.4 rest 0 bedfile {bedfile}",
+            [(x, 2.0, 0.0, -40.0) for x in xs], drag="drag off", dt=7e-4)
+    b.run(100)
+    contacts, _ = b.events()
+    index, x_written, heights, _ = read_bedfile(bedfile)
+    row = BedRow(D, heights)
+    np.testing.assert_array_equal(row.centre(index)[0], x_written)
+    first = {}
+    for k in np.argsort(contacts["time"], kind="stable"):
+        first.setdefault(int(contacts["id"][k]), k)
+    assert len(first) == len(xs)
+    for atom, k in first.items():
+        x = xs[atom - 1]
+        assert contacts["x"][k] == pytest.approx(x, rel=RTOL_EXACT)
+        assert contacts["y"][k] == pytest.approx(float(row.surface(x, D / 2)), rel=RTOL_EXACT)
+    assert np.ptp([contacts["y"][k] for k in first.values()]) > 0.1 * D    # a rough bed
 
 
 MANY = script("""\

@@ -1,19 +1,20 @@
-"""Invariants of a BEDLOAD run, read from the files examples/bedload/in.bedload writes
-(bedload.layout.RunLayout); shared by the hard-case tests and bench/contact_solve.py."""
+"""Invariants of a BEDLOAD run over the regular bed, read from the files
+examples/bedload/in.bedload writes (bedload.layout.RunLayout): finite outputs, no grain in
+the bed or in another beyond the overlap tolerance, no kinetic energy gained at a bed
+contact or a collision, normalised PDFs. Shared by the hard-case tests
+(tests/python/test_hard_cases.py) and bench/contact_solve.py."""
 
 import math
 
 import numpy as np
 
-from bedload import stats
-from bedload.bed import BedRow
-from bedload.dump import DumpFile
-from bedload.events import read_wall_events
-from bedload.layout import RunLayout, either
-from scenes import D    # grain and bed grain diameter (cm)
+from . import readers, stats
+from .layout import RunLayout, either
+from .physics import BedRow
+from .readers import DumpFile, read_wall_events
 
 
-def nearest_pair_distance(x, y, length):
+def nearest_pair_distance(x, y, length, diameter):
     """Smallest centre distance between two grains of one frame (periodic in x)."""
     order = np.argsort(x)
     x, y = x[order], y[order]
@@ -25,18 +26,20 @@ def nearest_pair_distance(x, y, length):
     for shift in range(1, min(n, 64)):
         dx = xx[shift:shift + n] - x
         dy = yy[shift:shift + n] - y
-        close = dx < 2 * D
+        close = dx < 2 * diameter
         if not close.any():
             break
         best = min(best, float(np.hypot(dx[close], dy[close]).min()))
     return best
 
 
-def invariants(folder, grains):
-    """Everything the hard-case tests assert, measured: dict of numbers."""
+def invariants(folder, grains, diameter):
+    """Everything the hard-case tests assert, measured: dict of numbers (`diameter`: of the
+    grains and the bed grains, cm)."""
+    D = diameter
     out = {}
     files = RunLayout(folder)
-    summary = stats.read_summary(files.summary)
+    summary = readers.read_summary(files.summary)
     out["summary_finite"] = all(math.isfinite(v) for v in summary.values()
                                 if isinstance(v, float))
     out["summary"] = summary
@@ -48,7 +51,7 @@ def invariants(folder, grains):
     out["dump_finite"] = all(np.all(np.isfinite(f.data)) for f in frames)
     out["bed_gap_min"] = min(float((bed.nearest_distance(f["x"], f["y"]) / D - 1).min())
                              for f in frames)
-    out["overlap_max"] = max(1 - nearest_pair_distance(f["x"], f["y"], length) / D
+    out["overlap_max"] = max(1 - nearest_pair_distance(f["x"], f["y"], length, D) / D
                              for f in frames)
     contacts, _ = read_wall_events(either(files.wall_events))
     ke_in = contacts["u_in"] ** 2 + contacts["v_in"] ** 2
@@ -57,7 +60,7 @@ def invariants(folder, grains):
         if ke_in.size else -1.0
     coll = either(files.collision_events)
     if coll.exists():
-        ev = stats.read_collision_events(coll)
+        ev = readers.read_collision_events(coll)
         before = sum(ev[k] ** 2 for k in ("ua", "va", "wa", "ub", "vb", "wb"))
         after = sum(ev[k] ** 2 for k in ("ua_after", "va_after", "wa_after", "ub_after",
                                          "vb_after", "wb_after"))
