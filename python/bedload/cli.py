@@ -85,6 +85,9 @@ def add_arguments(parser):
     parser.add_argument("--runner", choices=runner.RUNNERS, help="how LAMMPS is run")
     parser.add_argument("--out", default=DEFAULT_OUT,
                         help=f"output folder (default {DEFAULT_OUT})")
+    parser.add_argument("--check-events", action="store_true",
+                        help="the report also recomputes the wall and collision PDFs from "
+                             "the whole event files (slower)")
     parser.add_argument("--no-report", action="store_true",
                         help=f"skip report and figures ({JobLayout.results_csv.name} and "
                              f"{JobLayout.results_json.name} are written all the same)")
@@ -129,6 +132,9 @@ def parser():
                                       f"main job")
     report.add_argument("--out", default=DEFAULT_OUT,
                         help=f"the main job's output folder (default {DEFAULT_OUT})")
+    report.add_argument("--check-events", action="store_true",
+                        help="also recompute the wall and collision PDFs from the whole "
+                             "event files (slower)")
     case = commands.add_parser(
         "case", parents=[locations], help="print a case file with every field (checked): "
         "FILE's case, or Table 1 run R", description="Print a flume case as a TOML case file "
@@ -149,7 +155,7 @@ def _apply_locations(args):
             os.environ[setting] = os.path.abspath(value)
 
 
-def main_job(settings, out, write_report=True):
+def main_job(settings, out, write_report=True, check_events=False):
     """Both stages of the job's cases (bedload.pipeline), then the CSV and JSON files of the
     results and the report (bedload.report): what `bedload run` does."""
     import time
@@ -169,7 +175,7 @@ def main_job(settings, out, write_report=True):
           f"{format_seconds(time.time() - t0)} (m:ss) with "
           f"{settings.jobs or os.cpu_count()} jobs at a time")
     if write_report:
-        path = report.write_report(out, settings, results)
+        path = report.write_report(out, settings, results, check_events=check_events)
         print(f"BEDLOAD report: {path}")
     else:
         results_module.write_results(out, settings, results)
@@ -180,7 +186,8 @@ def main_job(settings, out, write_report=True):
 
 
 def _run(args):
-    main_job(settings_of(args), args.out, write_report=not args.no_report)
+    main_job(settings_of(args), args.out, write_report=not args.no_report,
+             check_events=args.check_events)
     return 0
 
 
@@ -188,7 +195,7 @@ def _report(args):
     from . import collect, report
     from .job import read_settings
     settings = read_settings(args.out)
-    path = report.write_report(args.out, settings)
+    path = report.write_report(args.out, settings, check_events=args.check_events)
     print(f"BEDLOAD report: {path}")
     report.print_table(collect.read_results(args.out, settings), settings)
     return 0

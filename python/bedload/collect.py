@@ -15,7 +15,7 @@ import numpy as np
 from . import cases, model, stats
 from .job import Settings, job_cases
 from .layout import MODES, JobLayout, RunLayout, case_name, gz
-from .readers import read_converge, read_summary
+from .readers import collision_event_chunks, read_converge, read_summary
 
 
 @dataclass
@@ -25,7 +25,7 @@ class ModeStatistics:
     profile: stats.Profile                  # online (fix ave/chunk)
     profile_offline: stats.Profile          # offline (dump frames)
     wall_online: dict
-    wall_offline: dict
+    wall_offline: dict                      # None unless the event files were checked
     wall_samples: dict
     converge: np.ndarray
     trace: dict
@@ -45,9 +45,10 @@ class ModeStatistics:
             # expected L1 distance of two independent estimates with these errors
             result["pdf_l1_sampling"] = float(np.sum(np.sqrt(2) * off.stderr_pdf * width) *
                                               np.sqrt(2 / np.pi))
-        result["wall_l1_max"] = max(
-            stats.l1_distance(self.wall_online[q].density, self.wall_offline[q].density,
-                              self.wall_online[q].width) for q in stats.WALL_QUANTITIES)
+        if self.wall_offline is not None:
+            result["wall_l1_max"] = max(
+                stats.l1_distance(self.wall_online[q].density, self.wall_offline[q].density,
+                                  self.wall_online[q].width) for q in stats.WALL_QUANTITIES)
         if self.collision_online is not None and self.collision_offline is not None:
             result["collision_l1"] = stats.l1_distance(self.collision_online.density,
                                                        self.collision_offline.density,
@@ -90,27 +91,43 @@ def read_results(out, job):
     return results
 
 
-def collect_mode(directory):
+def collect_mode(directory, check_events=False):
+    """The statistics of one stage: what the styles wrote online (fix ave/chunk, the wall's
+    and the collisions' histograms, the convergence), p(y) again from the dump frames with
+    its sampling error, the traced trajectories and one collision between two traced
+    grains (from the start of the collision events only). With `check_events`, the wall and
+    collision PDFs are recomputed from their whole event files too (round-off agreement
+    with the online ones; the tests check it on every run)."""
     files = RunLayout(directory)
     summary = stage_summary(files.folder)
     profile = stats.online_profile(files.profile)
     profile_offline = stats.offline_profile(files.dump, profile.edges,
                                             first_step=profile.first_sample_step)
     wall_online = stats.online_wall_pdfs(files.wall_hist)
-    wall_offline, samples = stats.offline_wall_pdfs(gz(files.wall_events), wall_online)
+    wall_offline = samples = None
+    if check_events:
+        wall_offline, samples = stats.offline_wall_pdfs(gz(files.wall_events), wall_online)
     trace = stats.trajectories(files.trace)
     data = ModeStatistics(summary, profile, profile_offline, wall_online, wall_offline, samples,
                           read_converge(files.converge), trace)
     if files.collision_hist.exists():
         data.collision_online = stats.online_collision_pdf(files.collision_hist)
-        data.collision_offline, data.collisions = stats.offline_collision_pdf(
-            gz(files.collision_events), data.collision_online)
+        events = gz(files.collision_events)
+        if check_events:
+            data.collision_offline, data.collisions = stats.offline_collision_pdf(
+                events, data.collision_online)
         if trace:
             steps = np.concatenate([t[:, 0] for t in trace.values()])
-            found = stats.collision_in_trace(data.collisions, steps, set(trace))
-            if found:
-                _, a, b, step = found
-                data.collision_pair = {"a": a, "b": b, "step": step, "dt": summary["dt"]}
+            # the first collision of two traced grains: the events are scanned from the
+            # start, a piece at a time, until one is found (or the trace has ended)
+            pieces = [data.collisions] if check_events else \
+                collision_event_chunks(events, last_step=int(steps.max()))
+            for piece in pieces:
+                found = stats.collision_in_trace(piece, steps, set(trace))
+                if found:
+                    _, a, b, step = found
+                    data.collision_pair = {"a": a, "b": b, "step": step, "dt": summary["dt"]}
+                    break
     return data
 
 
@@ -124,12 +141,13 @@ def case_of(out, case):
     return cases.read_case(JobLayout(out).case_file(case))
 
 
-def collect(out, case):
-    """RunStatistics of one case of the job in `out` (a Case, Table 1 run or name)."""
+def collect(out, case, check_events=False):
+    """RunStatistics of one case of the job in `out` (a Case, Table 1 run or name);
+    `check_events`: see collect_mode."""
     c = case_of(out, case)
     st = RunStatistics(c.name, c)
     for mode in MODES:
         files = JobLayout(out).stage(c, mode)
         if files.summary.exists():
-            st.modes[mode] = collect_mode(files.folder)
+            st.modes[mode] = collect_mode(files.folder, check_events)
     return st

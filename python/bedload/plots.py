@@ -13,9 +13,18 @@ from .layout import MODES
 STYLE = {"single": dict(color="tab:blue", lw=1.4), "multi": dict(color="tab:red", lw=1.4)}
 
 
+# margins of every grid (inches): room for tick labels, axis labels and the column titles;
+# fixed, because matplotlib's constrained layout took 40% of the report's drawing time
+MARGINS = dict(left=0.62, right=0.12, bottom=0.48, top=0.32)
+GAPS = dict(wspace=0.36, hspace=0.52)    # between panels, in units of the mean panel size
+
+
 def _grid(nrows, ncols, width=3.0, height=2.4):
-    fig = Figure(figsize=(width * ncols, height * nrows), layout="constrained")
-    axes = fig.subplots(nrows, ncols, squeeze=False)
+    fig_width, fig_height = width * ncols, height * nrows
+    fig = Figure(figsize=(fig_width, fig_height))
+    axes = fig.subplots(nrows, ncols, squeeze=False, gridspec_kw=dict(
+        left=MARGINS["left"] / fig_width, right=1 - MARGINS["right"] / fig_width,
+        bottom=MARGINS["bottom"] / fig_height, top=1 - MARGINS["top"] / fig_height, **GAPS))
     return fig, axes
 
 

@@ -128,45 +128,55 @@ class DumpFile:
 
     def __init__(self, path):
         self.path = path
-        self._lines = None     # the file's lines (bytes)
-        self._frames = None    # (timestep, natoms, index of its ITEM: TIMESTEP line)
+        self._text = None      # the file's bytes
+        self._frames = None    # (timestep, natoms, box bytes span, ATOMS header, atoms span)
 
     def _index(self):
         if self._frames is not None:
             return
-        lines = _read(self.path).split(b"\n")
-        if lines and not lines[-1]:
-            lines.pop()    # the file's last newline
+        text = _read(self.path)
+        # where every line starts and ends, found in one vectorised pass over the bytes
+        ends = np.flatnonzero(np.frombuffer(text, dtype=np.uint8) == ord("\n"))
+        if not text.endswith(b"\n") and text:
+            ends = np.append(ends, len(text))
+        starts = np.concatenate([[0], ends[:-1] + 1]) if ends.size else np.zeros(0, int)
+        count = ends.size
+
+        def line(k):
+            return text[starts[k]:ends[k]]
+
         frames = []
         k = 0
-        while k < len(lines):
-            if not lines[k].strip():
+        while k < count:
+            if not line(k).strip():
                 k += 1
                 continue
-            if not lines[k].startswith(b"ITEM: TIMESTEP"):
+            if not line(k).startswith(b"ITEM: TIMESTEP"):
                 raise DumpHeaderError(f"{self.path}: line {k + 1}: expected 'ITEM: TIMESTEP', "
-                                      f"got {lines[k][:40]!r}")
-            if k + 3 >= len(lines):
+                                      f"got {line(k)[:40]!r}")
+            if k + 3 >= count:
                 raise TruncatedDumpError(f"{self.path}: frame header at line {k + 1} is cut "
                                          f"short")
-            if not lines[k + 2].startswith(b"ITEM: NUMBER OF ATOMS"):
+            if not line(k + 2).startswith(b"ITEM: NUMBER OF ATOMS"):
                 raise DumpHeaderError(f"{self.path}: line {k + 3}: expected 'ITEM: NUMBER OF "
-                                      f"ATOMS', got {lines[k + 2][:40]!r}")
+                                      f"ATOMS', got {line(k + 2)[:40]!r}")
             try:
-                timestep, natoms = int(lines[k + 1]), int(lines[k + 3])
+                timestep, natoms = int(line(k + 1)), int(line(k + 3))
             except ValueError as err:
                 raise DumpHeaderError(f"{self.path}: frame at line {k + 1}: timestep or atom "
                                       f"count is not an integer") from err
-            if k + 8 >= len(lines) or not lines[k + 8].startswith(b"ITEM: ATOMS"):
+            if k + 8 >= count or not line(k + 8).startswith(b"ITEM: ATOMS"):
                 raise TruncatedDumpError(f"{self.path}: timestep {timestep}: box or atoms "
                                          f"header missing")
-            present = min(natoms, len(lines) - (k + 9))
+            present = min(natoms, count - (k + 9))
             if present < natoms:
                 raise TruncatedDumpError(f"{self.path}: timestep {timestep}: {natoms} atoms "
                                          f"announced, {present} present")
-            frames.append((timestep, natoms, k))
+            box = (int(starts[k + 5]), int(ends[k + 7]))    # the three bounds' lines
+            atoms = (int(starts[k + 9]), int(ends[k + 8 + natoms])) if natoms else (0, 0)
+            frames.append((timestep, natoms, box, line(k + 8), atoms))
             k += 9 + natoms
-        self._lines, self._frames = lines, frames
+        self._text, self._frames = text, frames
 
     def __len__(self):
         self._index()
@@ -187,11 +197,11 @@ class DumpFile:
             yield self._parse(entry)
 
     def _parse(self, entry):
-        timestep, natoms, k = entry
-        lines = self._lines
-        box = np.array([[float(v) for v in lines[k + j].split()[:2]] for j in (5, 6, 7)])
-        columns = lines[k + 8].decode().split()[2:]
-        values = _floats(b" ".join(lines[k + 9:k + 9 + natoms]), self.path, TruncatedDumpError,
+        timestep, natoms, (box_start, box_end), header, (start, end) = entry
+        box = np.array([[float(v) for v in row.split()[:2]]
+                        for row in self._text[box_start:box_end].split(b"\n")])
+        columns = header.decode().split()[2:]
+        values = _floats(self._text[start:end], self.path, TruncatedDumpError,
                          f": timestep {timestep}")
         if values.size != natoms * len(columns):
             raise TruncatedDumpError(f"{self.path}: timestep {timestep}: {values.size} values "
@@ -203,24 +213,34 @@ class DumpFile:
 
     def stacked(self, columns, first_step=None):
         """(timesteps, array of shape (frames, atoms, len(columns))) of the frames at or
-        after `first_step`, rows sorted by id: every frame must hold the same atoms (the
-        main job's dumps do). One array for vectorised statistics over frames."""
+        after `first_step`, rows sorted by id: every frame must hold the same atoms under
+        the same columns (the main job's dumps do). All frames are parsed in one call, for
+        statistics over frames without a loop over them."""
         self._index()
         chosen = [f for f in self._frames if first_step is None or f[0] >= first_step]
         if not chosen:
             return np.zeros(0, dtype=int), np.zeros((0, 0, len(columns)))
+        heads = {f[3] for f in chosen}
         counts = {f[1] for f in chosen}
-        if len(counts) != 1:
-            raise DumpFormatError(f"{self.path}: frames hold {sorted(counts)} atoms; stacked() "
-                                  f"needs one count")
-        frames = [self._parse(f) for f in chosen]
-        index = [frames[0].columns.index(c) if c in frames[0].columns else None
-                 for c in columns]
-        missing = [c for c, k in zip(columns, index) if k is None]
+        if len(counts) != 1 or len(heads) != 1:
+            raise DumpFormatError(f"{self.path}: frames hold {sorted(counts)} atoms under "
+                                  f"{len(heads)} column headers; stacked() needs one of each")
+        natoms = counts.pop()
+        names = heads.pop().decode().split()[2:]
+        missing = [c for c in columns if c not in names]
         if missing:
-            raise KeyError(f"column {missing[0]!r} not in dump (columns: {frames[0].columns})")
-        data = np.stack([f.data[:, index] for f in frames])
-        return np.array([f.timestep for f in frames]), data
+            raise KeyError(f"column {missing[0]!r} not in dump (columns: {names})")
+        text = b" ".join(self._text[start:end] for *_, (start, end) in chosen)
+        values = _floats(text, self.path, TruncatedDumpError, " (atoms of the frames)")
+        if values.size != len(chosen) * natoms * len(names):
+            raise TruncatedDumpError(f"{self.path}: {values.size} values for {len(chosen)} "
+                                     f"frames of {natoms} atoms x {len(names)} columns")
+        data = values.reshape(len(chosen), natoms, len(names))
+        if "id" in names:
+            order = np.argsort(data[:, :, names.index("id")], axis=1, kind="stable")
+            data = np.take_along_axis(data, order[:, :, None], axis=1)
+        return (np.array([f[0] for f in chosen]),
+                data[:, :, [names.index(c) for c in columns]])
 
 
 def read_frames(path):
@@ -242,37 +262,135 @@ COLLISION_COLUMNS = ("step", "time", "id_a", "id_b", "x", "y", "z", "ua", "va", 
                      "wb_after")
 
 
-def _table(rows, columns, path, kind, error):
-    """{column: array} of the rows (bytes lines, the kind letter removed), in one parse."""
-    text = b"\n".join(rows)
-    values = _floats(text, path, error, f" ({kind} rows)")
-    if values.size != len(rows) * len(columns):
-        bad = next((r for r in rows if len(r.split()) != len(columns)), b"")
-        raise error(f"{path}: {kind} row with {len(bad.split())} values, expected "
-                    f"{len(columns)}: {bad[:60]!r}")
-    data = values.reshape(-1, len(columns))
+def _body(text):
+    """`text` from its first line that is not a comment (the event files' headers)."""
+    start = 0
+    while text.startswith(b"#", start):
+        end = text.find(b"\n", start)
+        start = len(text) if end < 0 else end + 1
+    return text[start:]
+
+
+def _rows(values, widths, path, what):
+    """Rows of `widths` values from the flat `values`, checked to use them all."""
+    if values.size != widths.sum():
+        raise EventFormatError(f"{path}: {values.size} values for {widths.size} {what} rows "
+                               f"(a row cut short or of another width)")
+
+
+def _columns(data, columns):
     return {name: data[:, k] for k, name in enumerate(columns)}
 
 
 def read_wall_events(path):
     """(contacts, hops) of fix bedload/wall's event file: dicts of arrays keyed by
-    CONTACT_COLUMNS and HOP_COLUMNS (plain or .gz)."""
-    rows = {b"c": [], b"h": []}
-    for number, line in enumerate(_read(path).split(b"\n"), 1):
-        kind = line[:1]
-        if kind in rows and line[1:2] == b" ":
-            rows[kind].append(line[2:])
-        elif line.strip() and kind != b"#":
-            raise EventFormatError(f"{path}:{number}: not a contact or hop row: {line[:60]!r}")
-    return (_table(rows[b"c"], CONTACT_COLUMNS, path, "c", EventFormatError),
-            _table(rows[b"h"], HOP_COLUMNS, path, "h", EventFormatError))
+    CONTACT_COLUMNS and HOP_COLUMNS (plain or .gz).
+
+    The rows of both kinds, in file order, are parsed in one call: their kind letters become
+    numbers in place (0 contact, 1 hop), each row's width follows from its kind, and the
+    rows of each kind are gathered by index."""
+    text = _body(_read(path)).rstrip(b"\n")
+    if not text.strip():
+        return (_columns(np.zeros((0, len(CONTACT_COLUMNS))), CONTACT_COLUMNS),
+                _columns(np.zeros((0, len(HOP_COLUMNS))), HOP_COLUMNS))
+    raw = np.frombuffer(text, dtype=np.uint8)
+    starts = np.concatenate([[0], np.flatnonzero(raw == ord("\n")) + 1])
+    kinds = raw[starts]
+    known = ((kinds == ord("c")) | (kinds == ord("h"))) & (raw[np.minimum(starts + 1,
+                                                                            raw.size - 1)] == 32)
+    if not known.all():
+        k = int(np.flatnonzero(~known)[0])
+        line = text[starts[k]:starts[k] + 60].split(b"\n")[0]
+        raise EventFormatError(f"{path}: row {k + 1} of the events: not a contact or hop row: "
+                               f"{line!r}")
+    codes = bytearray(text)
+    hop = kinds == ord("h")
+    for index, code in ((starts[~hop], ord("0")), (starts[hop], ord("1"))):
+        view = np.frombuffer(codes, dtype=np.uint8)
+        view[index] = code
+    values = _floats(bytes(codes), path, EventFormatError, " (events)")
+    widths = np.where(hop, len(HOP_COLUMNS) + 1, len(CONTACT_COLUMNS) + 1)
+    _rows(values, widths, path, "event")
+    first = np.concatenate([[0], np.cumsum(widths)[:-1]])
+    if not np.array_equal(values[first], hop.astype(float)):
+        raise EventFormatError(f"{path}: a row of another width than its kind's")
+
+    def gather(rows, width):
+        return values[first[rows, None] + 1 + np.arange(width)]
+
+    return (_columns(gather(~hop, len(CONTACT_COLUMNS)), CONTACT_COLUMNS),
+            _columns(gather(hop, len(HOP_COLUMNS)), HOP_COLUMNS))
 
 
-def read_collision_events(path):
+def _step_of(line, path):
+    try:
+        return int(line.split(None, 1)[0])
+    except (ValueError, IndexError):
+        raise EventFormatError(f"{path}: not an event row: {line[:60]!r}") from None
+
+
+def _chunks_of_rows(path, chunk=1 << 22):
+    """The event rows of a file in pieces of about `chunk` bytes (4 MB), each ending at a
+    line's end, the comment header left out."""
+    rest = b""
+    first = True
+    with _open(path) as stream:
+        while True:
+            data = stream.read(chunk)
+            text = rest + data
+            end = text.rfind(b"\n") + 1 if data else len(text)
+            whole, rest = text[:end], text[end:]
+            if first:
+                whole, first = _body(whole), False
+            if whole.strip():
+                yield whole
+            if not data:
+                return
+
+
+def collision_event_chunks(path, last_step=None):
+    """fix bedload/collisions' events as a sequence of dicts like read_collision_events's,
+    each of the rows of about 4 MB of the file, in file order (sorted by step): for a scan
+    that may stop early. With `last_step`, the rows after that step are left out and the
+    file is read no further."""
+    width = len(COLLISION_COLUMNS)
+    for text in _chunks_of_rows(path):
+        if last_step is not None and _step_of(text.rstrip(b"\n").rsplit(b"\n", 1)[-1],
+                                              path) > last_step:
+            kept = []
+            for line in text.split(b"\n"):
+                if line.strip() and _step_of(line, path) > last_step:
+                    break
+                kept.append(line)
+            text = b"\n".join(kept)
+            if text.strip():
+                yield _collision_table(text, path, width)
+            return
+        yield _collision_table(text, path, width)
+
+
+def _collision_table(text, path, width):
+    values = _floats(text, path, EventFormatError, " (collision rows)")
+    if values.size % width or (values.size and text.rstrip(b"\n").count(b"\n") + 1 !=
+                               values.size // width):
+        bad = next((r for r in text.split(b"\n") if r.strip() and len(r.split()) != width),
+                   b"")
+        raise EventFormatError(f"{path}: collision row with {len(bad.split())} values, "
+                               f"expected {width}: {bad[:60]!r}")
+    return _columns(values.reshape(-1, width), COLLISION_COLUMNS)
+
+
+def read_collision_events(path, last_step=None):
     """fix bedload/collisions' event file (plain or .gz): dict of arrays keyed by
-    COLLISION_COLUMNS (empty arrays for a run without collisions)."""
-    rows = [line for line in _read(path).split(b"\n") if line.strip() and line[:1] != b"#"]
-    return _table(rows, COLLISION_COLUMNS, path, "collision", EventFormatError)
+    COLLISION_COLUMNS (empty arrays for a run without collisions). With `last_step`, only
+    the rows up to that step (the file is sorted by step), read no further."""
+    width = len(COLLISION_COLUMNS)
+    if last_step is None:
+        return _collision_table(_body(_read(path)), path, width)
+    parts = list(collision_event_chunks(path, last_step))
+    if not parts:
+        return _columns(np.zeros((0, width)), COLLISION_COLUMNS)
+    return {name: np.concatenate([part[name] for part in parts]) for name in COLLISION_COLUMNS}
 
 
 # -- LAMMPS averaging fixes ---------------------------------------------------------------

@@ -63,9 +63,11 @@ def _markdown_table(header, body):
     return "\n".join(lines)
 
 
-def write_report(out, settings, results=None):
+def write_report(out, settings, results=None, check_events=False):
     """The report page of the job in `out` with its figures, and the CSV and JSON files
-    (write_results); returns the page's path."""
+    (write_results); returns the page's path. `check_events`: also recompute the wall and
+    collision PDFs from the whole event files (bedload.collect.collect_mode), which takes
+    most of the report's time."""
     where = JobLayout(out)
     figure = where.figure
     where.figures.mkdir(parents=True, exist_ok=True)
@@ -73,7 +75,8 @@ def write_report(out, settings, results=None):
     job = job_cases(settings)
     # the cases' statistics side by side, one process per core (parsing dominates)
     with ProcessPoolExecutor(min(len(job), os.cpu_count() or 1)) as pool:
-        collected = list(pool.map(collect, [where.out] * len(job), job))
+        collected = list(pool.map(collect, [where.out] * len(job), job,
+                                  [check_events] * len(job)))
     runs = [(case.name, st) for case, st in zip(job, collected) if st.modes]
     made = [
         ("Mean grain velocity just before and just after bed contacts",
@@ -135,7 +138,7 @@ def write_report(out, settings, results=None):
                 continue
             agreement_body.append([
                 row["case"], m, f"{a['pdf_l1']:.4f}", f"{a.get('pdf_l1_sampling', np.nan):.4f}",
-                f"{a['wall_l1_max']:.1e}",
+                f"{a['wall_l1_max']:.1e}" if "wall_l1_max" in a else "-",
                 f"{a['collision_l1']:.1e}" if "collision_l1" in a else "-"])
     text = preamble(settings, first_log(out, job)) + [
         "",
@@ -166,7 +169,9 @@ def write_report(out, settings, results=None):
         "p(y) from fix ave/chunk (every 10 steps) against p(y) from the dump frames, on bins "
         "of d/2: L1 distance and the distance expected from the dump's sampling error (batch "
         "means of 10 batches). Wall and collision PDFs: the styles' histograms against the "
-        "same events' file (round-off of the printed values only).",
+        "same events' file (round-off of the printed values only), where the report was "
+        "written with `bedload report --check-events` (\"-\" otherwise: re-reading the event "
+        "files takes most of the report's time, and the tests check this agreement).",
         "",
         _markdown_table(["case", "mode", "p(y) L1", "expected from sampling", "wall PDFs L1 max",
                          "collision heights L1"], agreement_body),

@@ -155,21 +155,24 @@ def offline_profile(dump_path, edges, first_step=0, batches=10):
     edges = np.asarray(edges, dtype=float)
     nb = edges.size - 1
     width = np.diff(edges)
-    counts = []
+    dump = DumpFile(dump_path)
+    try:
+        _, data = dump.stacked(("y", "vx", "vy"), first_step)    # every frame at once
+        frames = [data[k] for k in range(data.shape[0])] if data.shape[0] else []
+    except DumpFormatError:    # grains came or went: frame by frame
+        frames = [np.column_stack([f["y"], f["vx"], f["vy"]]) for f in dump
+                  if f.timestep >= first_step]
+    if not frames:
+        raise OutputFormatError(f"{dump_path}: no frames at or after step {first_step}")
+    counts = np.zeros((len(frames), nb))
     usum = np.zeros(nb)
     vsum = np.zeros(nb)
-    for frame in DumpFile(dump_path):
-        if frame.timestep < first_step:
-            continue
-        y, u, v = frame["y"], frame["vx"], frame["vy"]
-        index = np.searchsorted(edges, y, side="right") - 1
+    for k, frame in enumerate(frames):
+        index = np.searchsorted(edges, frame[:, 0], side="right") - 1
         inside = (index >= 0) & (index < nb)
-        counts.append(np.bincount(index[inside], minlength=nb).astype(float))
-        usum += np.bincount(index[inside], weights=u[inside], minlength=nb)
-        vsum += np.bincount(index[inside], weights=v[inside], minlength=nb)
-    if not counts:
-        raise OutputFormatError(f"{dump_path}: no frames at or after step {first_step}")
-    counts = np.array(counts)
+        counts[k] = np.bincount(index[inside], minlength=nb)
+        usum += np.bincount(index[inside], weights=frame[inside, 1], minlength=nb)
+        vsum += np.bincount(index[inside], weights=frame[inside, 2], minlength=nb)
     total = counts.sum(axis=0)
     pdf = total / (total.sum() * width)
     with np.errstate(invalid="ignore", divide="ignore"):
@@ -235,8 +238,11 @@ def collision_in_trace(collisions, traced_steps, traced_ids, window=20):
     """The first collision between two traced grains with `window` traced steps on each
     side, as (row index, id_a, id_b, step), or None."""
     lo, hi = traced_steps.min() + window, traced_steps.max() - window
-    for k in range(collisions["step"].size):
-        a, b, step = int(collisions["id_a"][k]), int(collisions["id_b"][k]), collisions["step"][k]
-        if a in traced_ids and b in traced_ids and lo <= step <= hi:
-            return k, a, b, int(step)
-    return None
+    traced = np.fromiter(traced_ids, dtype=float)
+    step = collisions["step"]
+    hits = np.flatnonzero(np.isin(collisions["id_a"], traced) &
+                          np.isin(collisions["id_b"], traced) & (step >= lo) & (step <= hi))
+    if not hits.size:
+        return None
+    k = int(hits[0])
+    return k, int(collisions["id_a"][k]), int(collisions["id_b"][k]), int(step[k])

@@ -39,7 +39,7 @@ def run3(tmp_path_factory):
     settings = replace(QUICK, runs=(3,))
     results = pipeline.run_all(settings, out, stream=stream, progress_every=0.2)
     path = report.write_report(out, settings, results)
-    return out, results, collect(out, 3), path, stream.getvalue()
+    return out, results, collect(out, 3, check_events=True), path, stream.getvalue()
 
 
 def test_pipeline_writes_every_file_and_the_report(run3):
@@ -85,6 +85,17 @@ def test_statistics_are_finite_and_normalised(run3):
     assert multi.summary["collisions"] > 100
     # stage 1 has no collisions
     assert st.modes["single"].summary["collisions"] == 0
+
+
+def test_report_without_the_event_check_finds_the_same_traced_collision(run3):
+    """The report scans the collision events from their start only, piece by piece, for
+    the first collision of two traced grains: the one a read of the whole file finds."""
+    out, _, st, _, _ = run3
+    quick = collect(out, 3)
+    assert quick.modes["multi"].collision_pair == st.modes["multi"].collision_pair
+    assert st.modes["multi"].collision_pair is not None
+    assert quick.modes["multi"].wall_offline is None and "wall_l1_max" not in \
+        quick.modes["multi"].agreement()
 
 
 def test_online_and_offline_statistics_agree(run3):
