@@ -33,7 +33,7 @@ REPO = Path(__file__).resolve().parents[1]
 # bedload from python/: run as PYTHONPATH=python /usr/bin/python3 bench/accuracy_cost.py
 # from the clone's top folder, or after pip install -e . (README, The main job)
 
-from bedload import model, paths, pipeline, runner, stats  # noqa: E402
+from bedload import model, paths, physics, pipeline, runner, stats  # noqa: E402
 from bedload.job import QUICK  # noqa: E402
 from bedload.layout import stage_dir  # noqa: E402
 from bedload.placement import place_grains, write_data  # noqa: E402
@@ -85,7 +85,7 @@ def errors(result, reference):
         return abs(a - b) / abs(b) if b else float("nan")
 
     return {"pdf_l1": stats.l1_distance(pdf, ref_pdf, width),
-            "u_profile": float(np.sum(w * np.abs(u - ref_u)) / np.sum(w * np.abs(ref_u))),
+            "u_profile": physics.weighted_profile_change(ref_u, u, w),
             "contact_rate": rel("contacts", True), "collision_rate": rel("collisions", True),
             "hop_length": rel("hop_length"), "hop_height": rel("hop_height")}
 

@@ -20,7 +20,8 @@ import tempfile
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
-# scene.py: bench/ is the script's folder, first on sys.path
+# scene.py: bench/ is the script's folder, first on sys.path; it needs bedload: run as
+# PYTHONPATH=python /usr/bin/python3 bench/effect_cost.py from the clone's top folder
 import scene  # noqa: E402
 
 LMP = REPO / "build" / "lmp_bedload"

@@ -68,12 +68,17 @@ def require(runner):
 
 
 def mpi_environment():
-    """Environment for Open MPI, also as root and with more ranks than cores."""
+    """Environment for Open MPI on this machine, also as root and with more ranks than
+    cores."""
     env = dict(os.environ)
     env.setdefault("OMPI_ALLOW_RUN_AS_ROOT", "1")
     env.setdefault("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
     env.setdefault("OMPI_MCA_rmaps_base_oversubscribe", "1")
     env.setdefault("OMP_NUM_THREADS", "1")
+    # the ranks of one machine talk through shared memory; without this, every LAMMPS
+    # started as a singleton also probes the TCP interfaces: 0.54 s of start-up against
+    # 0.22 s (Open MPI 4.1), paid by each of the test suite's thousand runs
+    env.setdefault("OMPI_MCA_btl", "self,vader")
     return env
 
 

@@ -331,6 +331,7 @@ def test_bad_input_is_a_clear_error(table_runs, case):
     assert_clean_error(table_runs[case[0], 1], case[2])
 
 
+@pytest.mark.mpi
 @pytest.mark.parametrize("name", TWO_RANKS)
 def test_bad_input_on_two_ranks_stops_without_hanging(table_runs, name):
     assert_clean_error(table_runs[name, 2], CASES[name][2])
@@ -376,6 +377,7 @@ def test_base_scene_runs_cleanly(tmp_path):
     assert blocks == 3 and 0.0 <= change <= 2.0
 
 
+@pytest.mark.mpi
 def test_base_scene_runs_cleanly_on_two_ranks(tmp_path):
     assert accepted(tmp_path, [], nprocs=2) == accepted(tmp_path, [])
 

@@ -273,6 +273,7 @@ def test_bad_input_is_a_clear_error(tmp_path, case):
     assert_clear_lammps_error(run_script(tmp_path, edit(changes)), fragment)
 
 
+@pytest.mark.mpi
 @pytest.mark.parametrize("name", BAD_MPI)
 def test_bad_input_is_a_clear_error_on_two_ranks(tmp_path, name):
     _, changes, fragment = [c for c in BAD if c[0] == name][0]
@@ -338,6 +339,7 @@ def test_frozen_bed_outside_the_drag_group_is_accepted(tmp_path):
     assert values["vx2"] == 0.0 and values["x2"] == 6.0
 
 
+@pytest.mark.mpi
 def test_frozen_bed_error_names_both_on_two_ranks_with_grains_spread(tmp_path):
     """The frozen grains on the other rank than the drag fix's first grains: the count is
     over all ranks."""

@@ -324,10 +324,15 @@ def run_case(folder, text, nprocs):
 
 
 @pytest.fixture(scope="module")
-def table(tmp_path_factory):
-    """Every case of the table run once (several at a time), by (id, ranks)."""
+def table(request, tmp_path_factory):
+    """Every case of the table run once (several at a time), by (id, ranks); the 2-rank
+    runs only where their tests are selected (pytest -m "not mpi" leaves them out)."""
     jobs = [(case[0], 1, script(case[1])) for case in CASES]
-    jobs += [(name, 2, script(next(c[1] for c in CASES if c[0] == name))) for name in MPI_CASES]
+    two_ranks = any(item.module is request.module and
+                    item.name.startswith("test_bad_input_on_two_ranks")
+                    for item in request.session.items)
+    jobs += [(name, 2, script(next(c[1] for c in CASES if c[0] == name)))
+             for name in (MPI_CASES if two_ranks else ())]
     folders = [tmp_path_factory.mktemp(f"{name}-np{nprocs}") for name, nprocs, _ in jobs]
     with ThreadPoolExecutor(max_workers=WORKERS) as pool:
         futures = [pool.submit(run_case, folder, text, nprocs)
@@ -361,6 +366,7 @@ def test_bad_input_is_a_clear_error(table, case):
     check_case(table[case[0], 1], case[2])
 
 
+@pytest.mark.mpi
 @pytest.mark.parametrize("name", MPI_CASES)
 def test_bad_input_on_two_ranks_stops_without_hanging(table, name):
     check_case(table[name, 2], next(case[2] for case in CASES if case[0] == name))

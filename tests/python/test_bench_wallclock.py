@@ -72,6 +72,7 @@ def test_each_case_enables_the_styles_it_names():
     assert "enforce2d" not in three_d and "dimension 3" in three_d
 
 
+@pytest.mark.slow
 def test_a_small_run_reports_its_cases_steps_and_lammps_sections(tmp_path):
     out = tmp_path / "wallclock"
     steps = 20

@@ -28,6 +28,7 @@ def configure(tmp_path, *options):
                           capture_output=True, text=True, timeout=300)
 
 
+@pytest.mark.lammps2025
 def test_plugin_only_build_needs_nothing_but_a_lammps_source_tree(tmp_path):
     source = cmake_cache("LAMMPS_SOURCE_DIR")
     proc = configure(tmp_path, f"-DLAMMPS_SOURCE_DIR={source}",
@@ -143,6 +144,7 @@ def lammps_date(lmp):
     return int(f"{year}{months.index(month) + 1:02d}{int(day):02d}")
 
 
+@pytest.mark.lammps2025
 def test_plugin_path_loads_the_plugin_at_start(tmp_path):
     """LAMMPS 2022 and later load every *plugin.so of LAMMPS_PLUGIN_PATH's folders at start:
     a script with no `plugin load` line then uses the styles (the README's install path)."""

@@ -39,6 +39,7 @@ def worst_overlap(x, box, periodic):
     return float(np.max(1 - np.linalg.norm(delta, axis=1) / D))
 
 
+@pytest.mark.slow
 def test_3d_landing_comes_to_rest_within_the_tolerance(tmp_path):
     # examples/contacts/in.landing3d: 10 x 10 x 20 grains (spacing 1.1 d) released in still
     # water over the flat bed, 1.5 s at the Eq. 7 step of run 3, default pair settings
@@ -173,6 +174,7 @@ def run_cluster3d(tmp_path, name, nprocs=1, sort="1000 0.0"):
     return thermo_table(out), read_frames(folder / "final.dump")[-1]
 
 
+@pytest.mark.mpi
 def test_dense_3d_cluster_guarantees_and_rank_independence(tmp_path):
     (header, rows), ref = run_cluster3d(tmp_path, "np1")
     col = {name: k for k, name in enumerate(header)}

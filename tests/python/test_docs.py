@@ -332,3 +332,62 @@ def test_package_readme():
         assert style in text, style
     assert "Role of inter-particle collision in bed-load transport" in text
     assert "README.md" in text and "issue tracker" in text
+
+
+# -- the README's first input script runs as printed ----------------------------------------
+
+def test_readme_first_input_script_runs(tmp_path):
+    """The script of README.md, "A first input script", saved where the README says (a
+    folder of the clone's top level, which includes ../potentials), run for 1 s instead of
+    20: the 100 grains stay above the bed plane, hop and collide."""
+    from bedload import readers, runner
+    text = (REPO / "README.md").read_text()
+    found = re.search(r"## A first input script.*?```\n(.*?)```", text, re.S)
+    assert found, "README.md: no script under 'A first input script'"
+    script = found.group(1)
+    assert "round(20.0/v_dt)" in script
+    (tmp_path / "potentials").symlink_to(REPO / "potentials")
+    folder = tmp_path / "first"
+    folder.mkdir()
+    (folder / "in.first").write_text(script.replace("round(20.0/v_dt)", "round(1.0/v_dt)"))
+    out = runner.run("lmp_bedload", folder / "in.first").stdout
+    frames = readers.read_frames(folder / "grains.dump")
+    last = frames[-1]
+    assert last.natoms == 100 and (last["y"] > 0).all()
+    rows = [line.split() for line in out.splitlines() if re.match(r"\s+\d+\s+[\d.]+\s+\d+", line)]
+    step, _, contacts, hops, collisions = (float(v) for v in rows[-1])
+    assert contacts > 100 and hops > 100 and collisions > 10
+
+
+# -- every Python name the pages give exists --------------------------------------------------
+
+PYTHON_NAME = re.compile(r"\bbedload(?:\.[A-Za-z_][A-Za-z0-9_]*)+")
+FROM_IMPORT = re.compile(r"from (bedload(?:\.\w+)*) import ([\w, ]+)")
+
+
+@pytest.mark.parametrize("page", doc_pages(), ids=lambda p: p.name)
+def test_python_names_in_the_pages_exist(page):
+    """`bedload.readers.DumpFile`, `from bedload.readers import DumpFile, ...`: each name a
+    page gives resolves in the package (file names such as bedload.sh are not names)."""
+    import importlib
+    text = page.read_text()
+    names = {m.group(0) for m in PYTHON_NAME.finditer(text)}
+    for m in FROM_IMPORT.finditer(text):
+        names.update(f"{m.group(1)}.{n.strip()}" for n in m.group(2).split(",") if n.strip())
+    missing = []
+    for name in sorted(names):
+        parts = name.split(".")
+        if parts[1] in ("sh", "so", "py", "md", "rst", "cgs", "toml", "json", "txt", "dump",
+                        "events", "data"):
+            continue
+        target = importlib.import_module("bedload")
+        for attribute in parts[1:]:
+            if hasattr(target, attribute):
+                target = getattr(target, attribute)
+                continue
+            try:    # a module of the package not imported yet
+                target = importlib.import_module(f"{target.__name__}.{attribute}")
+            except (ImportError, AttributeError):
+                missing.append(name)
+                break
+    assert not missing, f"{page.name}: names that do not exist: {missing}"

@@ -140,6 +140,7 @@ def test_dallavalle_through_every_runner(tmp_path, lammps_runner):
     np.testing.assert_allclose(np.frombuffer(theirs[2]), np.frombuffer(ours[2]), rtol=1e-6)
 
 
+@pytest.mark.mpi
 def test_dallavalle_on_two_ranks_equals_one(tmp_path):
     text = example("drag dallavalle 0.63 4.8", "drag dallavalle 0.63 4.8")
     one = results(tmp_path / "np1", text)

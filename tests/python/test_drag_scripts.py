@@ -114,6 +114,7 @@ def unwrapped(frame, box=(40.0, 20.0)):
     return np.column_stack([frame["x"] + frame["ix"] * box[0], frame["y"] + frame["iy"] * box[1]])
 
 
+@pytest.mark.mpi
 def test_one_and_two_ranks_give_the_same_trajectories(tmp_path):
     one = run_scene(tmp_path, "lmp_bedload", 1, "np1")
     two = run_scene(tmp_path, "lmp_bedload", 2, "np2")

@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from bedload import layout, model, paths, pipeline, readers, report, runner, stats
+from bedload import layout, model, paths, physics, pipeline, readers, report, runner, stats
 from bedload.collect import collect
 from bedload.job import QUICK
 from bedload.layout import JobLayout, RunLayout
@@ -110,8 +110,7 @@ def test_online_and_offline_statistics_agree(run3):
                                                                   abs=1e-9), (mode, q)
         # u_p(y) weighted by p(y): within 2% of each other
         on, off = stats.coarsen(data.profile, 5), stats.coarsen(data.profile_offline, 5)
-        w = on.pdf / on.pdf.sum()
-        assert np.sum(w * np.abs(on.u - off.u)) / np.sum(w * np.abs(on.u)) < 0.02, mode
+        assert physics.weighted_profile_change(on.u, off.u, on.pdf) < 0.02, mode
     multi = st.modes["multi"]
     assert multi.agreement()["collision_l1"] < 1e-9
     assert multi.collisions["y"].size == multi.summary["collisions"]

@@ -240,6 +240,7 @@ def thermo_rows(out):
     return thermo_table(out)[1]
 
 
+@pytest.mark.mpi
 def test_ranks_and_neighbor_order_give_the_same_collisions(tmp_path):
     ref_dir, ref_out, ref = run_cluster(tmp_path, "np1")
     ref_rows = thermo_rows(ref_out)

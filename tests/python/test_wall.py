@@ -248,6 +248,7 @@ RANDOM = script(f"fix bed all bedload/wall random 4242 diameter {D} restitution 
                 atom_map=False, material=False)
 
 
+@pytest.mark.mpi
 def test_random_bed_reproducible_identical_across_ranks_with_sigma_d_over_3(tmp_path):
     heights = []
     for name, nprocs in (("a", 1), ("b", 1), ("c", 2)):
@@ -332,6 +333,7 @@ def run_many(tmp_path, name, nprocs=1, text=MANY, which="lmp_bedload"):
     return folder
 
 
+@pytest.mark.mpi
 def test_one_and_two_ranks_give_the_same_events(tmp_path):
     one = run_many(tmp_path, "np1")
     two = run_many(tmp_path, "np2", nprocs=2)
