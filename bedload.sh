@@ -46,6 +46,12 @@ build_plugin_for() {
     { tail -60 "$build-$label.build.log"; exit 1; }
 }
 
+# pytest-xdist workers: one more than the cores, as the suite mostly waits for LAMMPS to
+# start and stop; the tests of one file share a worker (their module fixtures run once)
+test_workers() {
+  echo "-n" "${BEDLOAD_TEST_JOBS:-$(($(build_jobs) + 1))}" "--dist" "loadfile"
+}
+
 pytest_status() {    # pytest's exit status, where collecting nothing is a failure
   local status=$1
   if [ "$status" -eq 5 ]; then
@@ -79,7 +85,9 @@ run_tests() {
   echo "== pytest (Debian's python3-pytest): lmp_bedload, plugin load, in-tree"
   cd "$repo"
   local status=0
-  BEDLOAD_REQUIRE_ALL_BUILDS=1 "$python" -m pytest -m "not validation" "$@" || status=$?
+  # shellcheck disable=SC2046
+  BEDLOAD_REQUIRE_ALL_BUILDS=1 "$python" -m pytest $(test_workers) -m "not validation" "$@" ||
+    status=$?
   pytest_status $status || exit 1
 
   # the same suite's plugin and in-tree runners, and the quick main job, on LAMMPS 4Feb2025
@@ -91,8 +99,9 @@ run_tests() {
   export BEDLOAD_PLUGIN BEDLOAD_PLUGIN_LMP BEDLOAD_INTREE_LMP
   echo "== pytest on LAMMPS 4Feb2025: the tests marked lammps2025 (plugin and in-tree runners)"
   status=0
-  BEDLOAD_REQUIRE_ALL_BUILDS=1 "$python" -m pytest -m "lammps2025 and not validation" "$@" ||
-    status=$?
+  # shellcheck disable=SC2046
+  BEDLOAD_REQUIRE_ALL_BUILDS=1 "$python" -m pytest $(test_workers) \
+    -m "lammps2025 and not validation" "$@" || status=$?
   pytest_status $status || exit 1
   echo "== the quick main job on LAMMPS 4Feb2025 (plugin load)"
   local out
@@ -110,7 +119,8 @@ run_fast_tests() {    # CTest and pytest -m fast, lmp_bedload only: no LAMMPS bu
   echo "== pytest -m fast (lmp_bedload and in-process LAMMPS; other runners skipped)"
   cd "$repo"
   local status=0
-  "$python" -m pytest -m "fast and not lammps2025" "$@" || status=$?
+  # shellcheck disable=SC2046
+  "$python" -m pytest $(test_workers) -m "fast and not lammps2025" "$@" || status=$?
   pytest_status $status || exit 1
 }
 
@@ -119,7 +129,8 @@ run_validations() {    # the long physics validations, on lmp_bedload
   echo "== pytest -m validation (the long physics validations)"
   cd "$repo"
   local status=0
-  "$python" -m pytest -m validation "$@" || status=$?
+  # shellcheck disable=SC2046
+  "$python" -m pytest $(test_workers) -m validation "$@" || status=$?
   if [ "$status" -eq 5 ]; then
     echo "no test is marked validation yet"
     return 0

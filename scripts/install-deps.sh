@@ -16,8 +16,8 @@ here=$(cd "$(dirname "$0")" && pwd)
 
 packages=(lammps liblammps-dev python3-lammps libeigen3-dev openmpi-bin libopenmpi-dev
   cmake g++ make libgtest-dev python3-numpy python3-scipy python3-matplotlib python3-pytest
-  python3-pytest-timeout python3-mpi4py python3-setuptools python3-venv python3-pip python3-wheel python3-tqdm
-  dpkg-dev xz-utils)
+  python3-pytest-timeout python3-pytest-xdist python3-mpi4py python3-setuptools python3-venv
+  python3-pip python3-wheel python3-tqdm dpkg-dev xz-utils)
 case "${1:-}" in
   "") ;;
   --lint) packages+=(clang-format clang-tidy cppcheck git) ;;

@@ -12,12 +12,15 @@ the LAMMPS of the runner it is given; lmp_bedload for 29Sep2021, the plugin runn
 The examples are deterministic, so on the builds the suite makes the rows are the same to
 the digits printed; a different compiler or flags may change the last digits of chaotic
 runs (collisions), which the relative tolerance below allows for over their short runs.
+
+The reference logs only catch changes: test_example_physics.py checks the same fresh runs
+against physics (closed forms, conservation laws, the collision and rebound laws).
 """
 
+import functools
 import os
 import re
 import shutil
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -32,7 +35,9 @@ EXAMPLES = {
     "wall": ("wall", "in.wall", {}),
     "compare": ("pair", "in.compare", {}),
     "bedload": ("bedload", "in.bedload", {}),
-    "landing3d": ("contacts", "in.landing3d", {"t_end": 0.15}),
+    # the landing until the first layers have landed, a thermo row every 5 steps (the free
+    # fall and the energy of test_example_physics.py)
+    "landing3d": ("contacts", "in.landing3d", {"t_end": 0.15, "thermo_every": 5}),
 }
 RTOL = 1e-6
 MONTHS = "Jan Feb Mar Apr May Jun Jul Aug Sep Oct Nov Dec".split()
@@ -75,24 +80,47 @@ def numbers(line):
     return [float(x) for x in re.findall(r"[-+]?\d+\.?\d*(?:[eE][-+]?\d+)?", line)]
 
 
-def run_example(tmp_path, which, name, nprocs, full):
-    folder, script, variables = EXAMPLES[name]
+def run_example(tmp_path, which, name, nprocs, variables):
+    """(log text, folder) of one run of example `name` with `variables` (-var), in a copy of
+    the example folder under tmp_path."""
+    folder, script, _ = EXAMPLES[name]
     # a copy of the clone's layout, so that the example runs as shipped (its own relative
     # paths) and writes nothing into the clone
     work = tmp_path / "examples" / folder
     shutil.copytree(REPO / "examples" / folder, work,
                     ignore=shutil.ignore_patterns("log.*", "*.dump", "*.events", ".plugin.*"))
     shutil.copytree(REPO / "potentials", tmp_path / "potentials")
-    runner.run(which, work / script, nprocs=nprocs, variables={} if full else variables,
+    runner.run(which, work / script, nprocs=nprocs, variables=variables,
                extra_args=("-log", "log.fresh", "-screen", "none"), timeout=1200)
-    return (work / "log.fresh").read_text()
+    return (work / "log.fresh").read_text(), work
 
 
-@pytest.mark.parametrize("nprocs", [1, 2])
+_RUNS = {}    # (runner, example, ranks, variables) -> (log text, folder), for the session
+
+
+def shared_run(tmp_path_factory, which, name, nprocs, variables=None):
+    """(log text, folder) of the run of example `name` (with the test's variables of EXAMPLES
+    unless given), made once per session: the reference-log and the physics tests
+    (test_example_physics.py) share it."""
+    variables = dict(EXAMPLES[name][2] if variables is None else variables)
+    key = (which, name, nprocs, tuple(sorted(variables.items())))
+    if key not in _RUNS:
+        tmp = tmp_path_factory.mktemp(f"{name}-{which}-{nprocs}")
+        _RUNS[key] = run_example(tmp, which, name, nprocs, variables)
+    return _RUNS[key]
+
+
+@pytest.fixture(scope="session")
+def example_output(tmp_path_factory):
+    """example_output(runner, name, nprocs, variables=None): shared_run's (log, folder)."""
+    return functools.partial(shared_run, tmp_path_factory)
+
+
+@pytest.mark.parametrize("nprocs", [1, pytest.param(2, marks=pytest.mark.mpi)])
 @pytest.mark.parametrize("name", list(EXAMPLES))
-def test_example_matches_its_reference_log(tmp_path, lammps_runner, name, nprocs):
+def test_example_matches_its_reference_log(example_output, lammps_runner, name, nprocs):
     write = os.environ.get("BEDLOAD_WRITE_REFERENCE_LOGS") == "1"
-    fresh = run_example(tmp_path, lammps_runner, name, nprocs, full=write)
+    fresh, _ = example_output(lammps_runner, name, nprocs, variables={} if write else None)
     date = lammps_date(fresh)
     folder = REPO / "examples" / EXAMPLES[name][0]
     reference_path = folder / f"log.{date}.{name}.g++.{nprocs}"
