@@ -82,6 +82,24 @@ def mpi_environment():
     return env
 
 
+def _plugin_wrapper(script):
+    """The two-line input that loads the plugin and includes `script` (run in the script's
+    folder), in a folder of this thread under the system's temporary folder: not next to
+    the script, where runs of the same script from several processes or threads
+    (pytest-xdist's workers, the main job's stages) would write the same file, and which
+    may be a clone's examples/ folder."""
+    import hashlib
+    import tempfile
+    import threading
+    folder = (Path(tempfile.gettempdir()) / f"bedload-plugin-{os.getuid()}" /
+              f"{os.getpid()}-{threading.get_ident()}")
+    folder.mkdir(parents=True, exist_ok=True)
+    key = hashlib.sha1(str(script).encode()).hexdigest()[:12]
+    wrapper = folder / f"{key}.{script.name}"
+    wrapper.write_text(f"plugin load {plugin_path()}\ninclude {script.name}\n")
+    return wrapper
+
+
 def command(runner, script, nprocs=1, variables=None, extra_args=()):
     """The command line that runs input file `script` with `runner` on `nprocs` ranks.
 
@@ -94,13 +112,12 @@ def command(runner, script, nprocs=1, variables=None, extra_args=()):
         exe, infile = lmp_bedload_path(), script
     elif runner == "plugin":
         exe = plugin_lmp_path()
-        infile = script.with_name(f".plugin.{script.name}")
-        infile.write_text(f"plugin load {plugin_path()}\ninclude {script.name}\n")
+        infile = _plugin_wrapper(script)
     elif runner == "intree":
         exe, infile = intree_lmp_path(), script
     else:
         raise ValueError(f"unknown runner {runner!r}; valid: {RUNNERS}")
-    args = [str(exe), "-in", infile.name]
+    args = [str(exe), "-in", infile.name if infile.parent == script.parent else str(infile)]
     for name, value in (variables or {}).items():
         args += ["-var", str(name), str(value)]
     args += list(extra_args)

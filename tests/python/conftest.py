@@ -128,3 +128,18 @@ def pytest_collection_modifyitems(config, items):
             item.add_marker(pytest.mark.lammps2025)
         if not any(item.get_closest_marker(m) for m in ("slow", "mpi", "validation")):
             item.add_marker(pytest.mark.fast)
+
+
+def example_copy(tmp_path, folder, script):
+    """examples/<folder>/<script> copied under tmp_path with the clone's potentials/ beside
+    it (a link), so that the example runs as shipped (its ../../potentials) and writes its
+    outputs there, not into the clone. Returns the copy's path."""
+    import shutil
+    if not (tmp_path / "potentials").exists():
+        (tmp_path / "potentials").symlink_to(REPO / "potentials")
+    work = tmp_path / "examples" / folder
+    if not work.exists():
+        shutil.copytree(REPO / "examples" / folder, work,
+                        ignore=shutil.ignore_patterns("log.*", "*.dump", "*.events",
+                                                      ".plugin.*", "collisions.txt"))
+    return work / script

@@ -8,7 +8,7 @@ import pytest
 
 from bedload import runner
 from bedload.readers import read_frames
-from conftest import expect_lammps_error
+from conftest import example_copy, expect_lammps_error
 from scenes import D, instance, script, write_data
 
 
@@ -198,9 +198,6 @@ def test_python_registration_survives_clear():
     lmp.close()
 
 
-EXAMPLE = runner.REPO / "examples" / "drag" / "in.drag"
-
-
 def example_numbers(output):
     import re
     lines = [line for line in output.splitlines() if line.startswith("BEDLOAD drag example")]
@@ -208,21 +205,23 @@ def example_numbers(output):
     return lines, [float(v) for v in re.findall(r"(-?\d+\.\d+(?:e[-+]\d+)?)", " ".join(lines))]
 
 
-def test_drag_example_through_both_runners(lammps_runner):
-    proc = runner.run(lammps_runner, EXAMPLE)
+def test_drag_example_through_both_runners(lammps_runner, tmp_path):
+    example = example_copy(tmp_path, "drag", "in.drag")
+    proc = runner.run(lammps_runner, example)
     lines, numbers = example_numbers(proc.stdout)
     settled, root, rel_error, _height, u1, U1, u4, U4 = numbers
     assert abs(settled - root) / root < 1e-3 and rel_error < 1e-3
     assert abs(u1 - U1) / U1 < 1e-3 and abs(u4 - U4) / U4 < 1e-3
     if lammps_runner != "lmp_bedload":
-        reference, _ = example_numbers(runner.run("lmp_bedload", EXAMPLE).stdout)
+        reference, _ = example_numbers(runner.run("lmp_bedload", example).stdout)
         assert lines == reference
 
 
-def test_drag_example_from_python(monkeypatch):
-    monkeypatch.chdir(EXAMPLE.parent)
+def test_drag_example_from_python(monkeypatch, tmp_path):
+    example = example_copy(tmp_path, "drag", "in.drag")
+    monkeypatch.chdir(example.parent)
     lmp = instance()
-    lmp.file(str(EXAMPLE))
+    lmp.file(str(example))
     assert lmp.get_natoms() == 4
     u1 = lmp.extract_variable("u1")
     U1 = lmp.extract_variable("U1")

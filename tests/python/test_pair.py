@@ -9,7 +9,7 @@ import pytest
 
 from bedload import runner
 from bedload.readers import read_frames
-from conftest import closing_factory, expect_lammps_error, thermo_table
+from conftest import closing_factory, example_copy, expect_lammps_error, thermo_table
 from scenes import (D, NU, RHO, LammpsScene, instance, script, sorted_by_id,
                     write_data)
 
@@ -329,13 +329,11 @@ def test_frozen_grains_have_infinite_mass(tmp_path):
     assert "grain-grain 0.8000" in line and "grain-bed 0.4000" in line
 
 
-COMPARE = runner.REPO / "examples" / "pair" / "in.compare"
-
-
 @pytest.mark.parametrize("model", ["restitution", "granular"])
-def test_compare_example_runs_both_models(lammps_runner, model):
+def test_compare_example_runs_both_models(lammps_runner, model, tmp_path):
     if lammps_runner == "lmp_bedload" or model == "restitution":
-        out = runner.run(lammps_runner, COMPARE, variables={"model": model}).stdout
+        compare = example_copy(tmp_path, "pair", "in.compare")
+        out = runner.run(lammps_runner, compare, variables={"model": model}).stdout
         lines = [s for s in out.splitlines() if s.startswith("BEDLOAD compare")]
         assert len(lines) == (3 if model == "restitution" else 2)
         if model == "restitution":

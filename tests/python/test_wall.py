@@ -11,7 +11,7 @@ import pytest
 from bedload import runner
 from bedload.physics import BedPlane, BedRow
 from bedload.readers import read_bedfile, read_frames, read_wall_events
-from conftest import closing_factory, expect_lammps_error
+from conftest import closing_factory, example_copy, expect_lammps_error
 from scenes import D, G, NU, RHO, SIGMA_REL, LammpsScene, instance, script, sorted_by_id
 
 # submerged weight over inertial mass (cm/s^2), with fix bedload/drag's added mass C_M = 0.5
@@ -443,14 +443,12 @@ def test_flat_bed_works_in_3d(bed, tmp_path):
     lmp.close()
 
 
-EXAMPLE = runner.REPO / "examples" / "wall" / "in.wall"
-
-
-def test_wall_example_through_every_runner(lammps_runner):
-    proc = runner.run(lammps_runner, EXAMPLE, variables={"t_end": 5.0})
+def test_wall_example_through_every_runner(lammps_runner, tmp_path):
+    example = example_copy(tmp_path, "wall", "in.wall")
+    proc = runner.run(lammps_runner, example, variables={"t_end": 5.0})
     lines = [line for line in proc.stdout.splitlines() if line.startswith("BEDLOAD wall")]
     assert len(lines) == 4 and "hops" in lines[0]
     if lammps_runner != "lmp_bedload":
-        reference = runner.run("lmp_bedload", EXAMPLE, variables={"t_end": 5.0}).stdout
+        reference = runner.run("lmp_bedload", example, variables={"t_end": 5.0}).stdout
         assert lines == [line for line in reference.splitlines()
                          if line.startswith("BEDLOAD wall")]
