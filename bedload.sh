@@ -48,8 +48,8 @@ build_plugin_for() {
 
 # pytest-xdist workers: one more than the cores, as the suite mostly waits for LAMMPS to
 # start and stop; the tests of one file share a worker (their module fixtures run once)
-test_workers() {
-  echo "-n" "${BEDLOAD_TEST_JOBS:-$(($(build_jobs) + 1))}" "--dist" "loadfile"
+test_workers() {    # printf, not echo: echo would take -n as its own option
+  printf '%s ' -n "${BEDLOAD_TEST_JOBS:-$(($(build_jobs) + 1))}" --dist loadfile
 }
 
 pytest_status() {    # pytest's exit status, where collecting nothing is a failure
