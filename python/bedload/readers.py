@@ -20,6 +20,10 @@ path, numpy only (importing this module loads neither LAMMPS nor libbedload.so).
 | data file of spheres                   | write_data, the main job       | read_data            |
 | the LAMMPS version of a log            | LAMMPS                         | log_version          |
 
+The job's own settings and case files are read, and checked against their schema, by
+bedload.job.read_settings and bedload.cases.read_case; results.csv and results.json are
+plain CSV and JSON (bedload.results.RESULT_COLUMNS names the columns).
+
 Files may be plain or gzip-compressed (name ending in .gz). A file cut short or of another
 kind raises a ReaderError (a ValueError) that names the file, the place and what was
 expected: DumpFormatError (DumpHeaderError, TruncatedDumpError), EventFormatError or
