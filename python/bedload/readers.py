@@ -275,13 +275,6 @@ def _body(text):
     return text[start:]
 
 
-def _rows(values, widths, path, what):
-    """Rows of `widths` values from the flat `values`, checked to use them all."""
-    if values.size != widths.sum():
-        raise EventFormatError(f"{path}: {values.size} values for {widths.size} {what} rows "
-                               f"(a row cut short or of another width)")
-
-
 def _columns(data, columns):
     return {name: data[:, k] for k, name in enumerate(columns)}
 
@@ -307,14 +300,14 @@ def read_wall_events(path):
         line = text[starts[k]:starts[k] + 60].split(b"\n")[0]
         raise EventFormatError(f"{path}: row {k + 1} of the events: not a contact or hop row: "
                                f"{line!r}")
-    codes = bytearray(text)
     hop = kinds == ord("h")
-    for index, code in ((starts[~hop], ord("0")), (starts[hop], ord("1"))):
-        view = np.frombuffer(codes, dtype=np.uint8)
-        view[index] = code
-    values = _floats(bytes(codes), path, EventFormatError, " (events)")
+    codes = raw.copy()
+    codes[starts] = np.where(hop, ord("1"), ord("0"))
+    values = _floats(codes.tobytes(), path, EventFormatError, " (events)")
     widths = np.where(hop, len(HOP_COLUMNS) + 1, len(CONTACT_COLUMNS) + 1)
-    _rows(values, widths, path, "event")
+    if values.size != widths.sum():
+        raise EventFormatError(f"{path}: {values.size} values for {widths.size} event rows "
+                               f"(a row cut short or of another width)")
     first = np.concatenate([[0], np.cumsum(widths)[:-1]])
     if not np.array_equal(values[first], hop.astype(float)):
         raise EventFormatError(f"{path}: a row of another width than its kind's")
