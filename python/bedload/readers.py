@@ -377,17 +377,11 @@ def _collision_table(text, path, width):
     return _columns(values.reshape(-1, width), COLLISION_COLUMNS)
 
 
-def read_collision_events(path, last_step=None):
+def read_collision_events(path):
     """fix bedload/collisions' event file (plain or .gz): dict of arrays keyed by
-    COLLISION_COLUMNS (empty arrays for a run without collisions). With `last_step`, only
-    the rows up to that step (the file is sorted by step), read no further."""
-    width = len(COLLISION_COLUMNS)
-    if last_step is None:
-        return _collision_table(_body(_read(path)), path, width)
-    parts = list(collision_event_chunks(path, last_step))
-    if not parts:
-        return _columns(np.zeros((0, width)), COLLISION_COLUMNS)
-    return {name: np.concatenate([part[name] for part in parts]) for name in COLLISION_COLUMNS}
+    COLLISION_COLUMNS (empty arrays for a run without collisions); collision_event_chunks
+    reads it a piece at a time."""
+    return _collision_table(_body(_read(path)), path, len(COLLISION_COLUMNS))
 
 
 # -- LAMMPS averaging fixes ---------------------------------------------------------------

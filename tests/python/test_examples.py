@@ -20,12 +20,12 @@ against physics (closed forms, conservation laws, the collision and rebound laws
 import functools
 import os
 import re
-import shutil
 
 import numpy as np
 import pytest
 
 from bedload import paths, runner
+from conftest import example_copy
 
 REPO = paths.root()
 # example folder, input, variables for the fresh run (a shorter run compares the rows the
@@ -86,13 +86,10 @@ def run_example(tmp_path, which, name, nprocs, variables):
     folder, script, _ = EXAMPLES[name]
     # a copy of the clone's layout, so that the example runs as shipped (its own relative
     # paths) and writes nothing into the clone
-    work = tmp_path / "examples" / folder
-    shutil.copytree(REPO / "examples" / folder, work,
-                    ignore=shutil.ignore_patterns("log.*", "*.dump", "*.events", ".plugin.*"))
-    shutil.copytree(REPO / "potentials", tmp_path / "potentials")
-    runner.run(which, work / script, nprocs=nprocs, variables=variables,
+    path = example_copy(tmp_path, folder, script)
+    runner.run(which, path, nprocs=nprocs, variables=variables,
                extra_args=("-log", "log.fresh", "-screen", "none"), timeout=1200)
-    return (work / "log.fresh").read_text(), work
+    return (path.parent / "log.fresh").read_text(), path.parent
 
 
 _RUNS = {}    # (runner, example, ranks, variables) -> (log text, folder), for the session
