@@ -189,7 +189,7 @@ if(GTest_FOUND AND NOT BEDLOAD_WITH_TESTS STREQUAL "OFF")
                             tests/cpp/test_contact.cpp tests/cpp/test_wall_step.cpp
                             tests/cpp/test_shared_kernels.cpp tests/cpp/test_fluid_models.cpp
                             tests/cpp/test_convergence.cpp tests/cpp/test_text.cpp
-                            tests/cpp/test_drag_lanes.cpp)
+                            tests/cpp/test_drag_lanes.cpp tests/cpp/test_friction.cpp)
   target_include_directories(test_kernels PRIVATE src/USER-BEDLOAD)
   target_compile_options(test_kernels PRIVATE ${BEDLOAD_CXX_OPTIONS})
   target_link_libraries(test_kernels PRIVATE GTest::gtest_main Eigen3::Eigen)

@@ -1,0 +1,231 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   BEDLOAD: the frictional contact solve (pair bedload/restitution with the
+   walton law, doc page "Friction and rotation"): every contact of a step,
+   grain-grain, grain-frozen grain and grain-bed, solved together for its
+   impulse in the exact Coulomb cone (non-smooth contact dynamics,
+   Moreau-Jean), by projected Jacobi sweeps with mass splitting (Tonge et
+   al. 2012). LAMMPS-free: the pair and the C++ unit tests run this code;
+   the caller supplies the exchange of ghost velocities between sweeps and
+   the reduction of the residual over ranks.
+
+   Per contact, the local problem of a sweep is u = u_cur + A (P_n - P_n,cur) n
+   + B (P_t - P_t,cur) with the split compliances A, B (bedload_contact_law.h,
+   each body's 1/M and 1/I times its number of contacts). Normal and tangent
+   decouple for spheres, so the exact local solution is: P_n the Signorini
+   projection onto >= 0 of the impulse that meets the normal target, then P_t
+   the impulse that meets the tangential target, projected radially onto the
+   disc |P_t| <= mu P_n. At a fixed point a sliding contact's slip u_t is
+   opposite to P_t (Coulomb's maximal dissipation) and its normal velocity
+   meets its target: no dilation (the convexified cone would add mu |u_t|).
+   The sums on a body run over its contacts in a fixed order (the caller's
+   keys: partner atom IDs), so the result does not depend on neighbour order
+   or on the decomposition. No allocation in the sweeps.
+------------------------------------------------------------------------- */
+
+#ifndef BEDLOAD_FRICTION_SOLVE_H
+#define BEDLOAD_FRICTION_SOLVE_H
+
+#include "bedload_contact_law.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <vector>
+
+namespace BEDLOAD {
+
+// The bodies of the solve, as LAMMPS keeps them (rows of 3 doubles), indexed like the
+// contacts' a and b: local bodies [0, nlocal), then ghosts. inv_mass and inv_inertia are 0
+// for bodies of infinite mass (frozen grains); count is each body's number of contacts
+// (ghosts' as their own rank counts them).
+struct SolveBodies {
+  double **v = nullptr;
+  double **omega = nullptr;
+  const double *inv_mass = nullptr;
+  const double *inv_inertia = nullptr;
+  const double *count = nullptr;
+  int nlocal = 0;
+};
+
+// One contact. b < 0: the bed, a partner of infinite mass at rest.
+struct FrictionContact {
+  int a = -1, b = -1;
+  Vec3 normal = Vec3(0.0, 1.0, 0.0);      // unit, from b to a
+  double lever_a = 0.0, lever_b = 0.0;    // centre to contact point (length)
+  double mu = 0.0;
+  double target_n = 0.0;              // least u.n after the solve (velocity)
+  Vec3 target_t = Vec3::Zero();       // u_t after the solve where it sticks (velocity)
+  double impulse_n = 0.0;             // accumulated normal impulse, >= 0 (mass velocity)
+  Vec3 impulse_t = Vec3::Zero();      // accumulated tangential impulse on a
+  double normal_mass = 0.0;           // 1 / A_split
+  double tangent_mass = 0.0;          // 1 / B_split
+  double normal_compliance = 0.0;     // A_split
+  double tangent_compliance = 0.0;    // B_split
+  Vec3 step = Vec3::Zero();           // this sweep's impulse increment on a
+};
+
+inline ContactBodies solve_contact_bodies(const FrictionContact &c, const SolveBodies &s,
+                                          bool split)
+{
+  ContactBodies bodies;
+  const double ka = split ? s.count[c.a] : 1.0;
+  bodies.inv_mass_a = ka * s.inv_mass[c.a];
+  bodies.inv_inertia_a = ka * s.inv_inertia[c.a];
+  bodies.lever_a = c.lever_a;
+  bodies.lever_b = c.lever_b;
+  if (c.b >= 0) {
+    const double kb = split ? s.count[c.b] : 1.0;
+    bodies.inv_mass_b = kb * s.inv_mass[c.b];
+    bodies.inv_inertia_b = kb * s.inv_inertia[c.b];
+  }
+  return bodies;
+}
+
+// The split compliances and masses of a contact (counts set first).
+inline void set_split_masses(FrictionContact &c, const SolveBodies &s)
+{
+  const ContactBodies bodies = solve_contact_bodies(c, s, true);
+  c.normal_compliance = bodies.normal_compliance();
+  c.tangent_compliance = bodies.tangential_compliance();
+  c.normal_mass = c.normal_compliance > 0.0 ? 1.0 / c.normal_compliance : 0.0;
+  c.tangent_mass = c.tangent_compliance > 0.0 ? 1.0 / c.tangent_compliance : 0.0;
+}
+
+BEDLOAD_ALWAYS_INLINE Vec3 row(double *const *array, int i)
+{
+  return Vec3(array[i][0], array[i][1], array[i][2]);
+}
+
+// The contact-point relative velocity of a contact from the bodies' current state.
+BEDLOAD_ALWAYS_INLINE Vec3 solve_contact_velocity(const FrictionContact &c, const SolveBodies &s)
+{
+  const Vec3 va = row(s.v, c.a), wa = row(s.omega, c.a);
+  Vec3 u = va - (c.lever_a * wa).cross(c.normal);
+  if (c.b >= 0) u -= row(s.v, c.b) + (c.lever_b * row(s.omega, c.b)).cross(c.normal);
+  return u;
+}
+
+// One local update from the current relative velocity u: sets c.step (the increment of the
+// impulse on a) and returns the velocity change it makes at the contact (the residual).
+BEDLOAD_ALWAYS_INLINE double friction_update(FrictionContact &c, const Vec3 &u)
+{
+  const double un = u.dot(c.normal);
+  const Vec3 ut = u - un * c.normal;
+  const double pn = std::max(0.0, c.impulse_n + c.normal_mass * (c.target_n - un));
+  Vec3 pt = c.impulse_t + c.tangent_mass * (c.target_t - ut);
+  const double limit = c.mu * pn, size = pt.norm();
+  if (size > limit) pt = size > 0.0 ? Vec3(pt * (limit / size)) : Vec3::Zero();
+  const double dn = pn - c.impulse_n;
+  const Vec3 dt = pt - c.impulse_t;
+  c.step = dn * c.normal + dt;
+  c.impulse_n = pn;
+  c.impulse_t = pt;
+  return std::fabs(dn) * c.normal_compliance + dt.norm() * c.tangent_compliance;
+}
+
+// Each local body's contacts: entries[start[i] .. start[i + 1]), +(c + 1) where the body is
+// a of contact c, -(c + 1) where it is b, in increasing order of key(body, c) (the partner's
+// atom ID; bed contacts before the grains).
+struct SolveAdjacency {
+  std::vector<int> start, entries, fill;
+};
+
+template <class Key>
+void build_solve_adjacency(const std::vector<FrictionContact> &contacts, int nlocal,
+                           SolveAdjacency &adj, Key key)
+{
+  adj.start.assign(static_cast<size_t>(nlocal) + 1, 0);
+  for (const FrictionContact &c : contacts) {
+    if (c.a < nlocal) adj.start[c.a + 1]++;
+    if (c.b >= 0 && c.b < nlocal) adj.start[c.b + 1]++;
+  }
+  for (int i = 0; i < nlocal; i++) adj.start[i + 1] += adj.start[i];
+  adj.entries.assign(adj.start[nlocal], 0);
+  adj.fill.assign(adj.start.begin(), adj.start.end() - 1);
+  for (int ci = 0; ci < static_cast<int>(contacts.size()); ci++) {
+    const FrictionContact &c = contacts[ci];
+    if (c.a < nlocal) adj.entries[adj.fill[c.a]++] = ci + 1;
+    if (c.b >= 0 && c.b < nlocal) adj.entries[adj.fill[c.b]++] = -(ci + 1);
+  }
+  for (int i = 0; i < nlocal; i++)
+    std::sort(adj.entries.begin() + adj.start[i], adj.entries.begin() + adj.start[i + 1],
+              [&](int p, int q) {
+                return key(i, std::abs(p) - 1) < key(i, std::abs(q) - 1);
+              });
+}
+
+// v and omega of every local body += the effect of its contacts' steps (in adjacency
+// order). Bodies of infinite mass do not move.
+inline void apply_solve_steps(const std::vector<FrictionContact> &contacts,
+                              const SolveAdjacency &adj, SolveBodies &s)
+{
+  for (int i = 0; i < s.nlocal; i++) {
+    const int first = adj.start[i], last = adj.start[i + 1];
+    if (first == last || s.inv_mass[i] == 0.0) continue;
+    Vec3 linear = Vec3::Zero(), angular = Vec3::Zero();
+    for (int e = first; e < last; e++) {
+      const int entry = adj.entries[e];
+      const FrictionContact &c = contacts[std::abs(entry) - 1];
+      const Vec3 torque_dir = c.normal.cross(c.step);
+      if (entry > 0) {
+        linear += c.step;
+        angular -= c.lever_a * torque_dir;
+      } else {
+        linear -= c.step;
+        angular -= c.lever_b * torque_dir;
+      }
+    }
+    const double inv_m = s.inv_mass[i], inv_i = s.inv_inertia[i];
+    for (int k = 0; k < 3; k++) {
+      s.v[i][k] += inv_m * linear[k];
+      s.omega[i][k] += inv_i * angular[k];
+    }
+  }
+}
+
+// Applies the contacts' accumulated impulses as steps (a warm start): c.step = P.
+inline void apply_accumulated(std::vector<FrictionContact> &contacts, const SolveAdjacency &adj,
+                              SolveBodies &s)
+{
+  for (FrictionContact &c : contacts) c.step = c.impulse_n * c.normal + c.impulse_t;
+  apply_solve_steps(contacts, adj, s);
+}
+
+// Projected Jacobi sweeps until no contact's update changes its velocity by more than
+// `tolerance` (velocity) or `max_sweeps`; exchange() brings ghosts' v and omega up to date,
+// reduce_max(x) returns the largest x over all ranks. Returns the sweeps run; `residual` gets
+// the last sweep's largest change, converged false when the cap came first.
+template <class Exchange, class ReduceMax>
+int friction_sweeps(std::vector<FrictionContact> &contacts, const SolveAdjacency &adj,
+                    SolveBodies &s, int max_sweeps, double tolerance, Exchange exchange,
+                    ReduceMax reduce_max, double &residual, bool &converged)
+{
+  converged = true;
+  for (int sweep = 1; sweep <= max_sweeps; sweep++) {
+    double worst = 0.0;
+    for (FrictionContact &c : contacts)
+      worst = std::max(worst, friction_update(c, solve_contact_velocity(c, s)));
+    residual = reduce_max(worst);
+    apply_solve_steps(contacts, adj, s);
+    exchange();
+    if (residual <= tolerance) return sweep;
+  }
+  converged = false;
+  return max_sweeps;
+}
+
+// Kinetic energy, translational (inertial mass) and rotational, of local body i.
+inline double body_kinetic_energy(const SolveBodies &s, int i)
+{
+  if (s.inv_mass[i] == 0.0) return 0.0;
+  const Vec3 v = row(s.v, i), w = row(s.omega, i);
+  double energy = 0.5 * v.squaredNorm() / s.inv_mass[i];
+  if (s.inv_inertia[i] > 0.0) energy += 0.5 * w.squaredNorm() / s.inv_inertia[i];
+  return energy;
+}
+
+}    // namespace BEDLOAD
+
+#endif
