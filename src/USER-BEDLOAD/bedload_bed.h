@@ -35,6 +35,14 @@ struct BedContact {
   bool found() const { return tau >= 0.0; }
 };
 
+// The geometry query of the frictional contact solve (pair bedload/restitution with the
+// walton law): one thing of the bed a grain is near, its normal and the gap between them.
+struct BedNear {
+  Vec3 normal = Vec3(0.0, 1.0, 0.0);    // unit, from the bed grain centre (or plane) to the grain
+  double gap = 0.0;                     // surface to surface, < 0: overlapping (length)
+  long key = 0;                         // which bed grain (0 for the plane): warm starts
+};
+
 // Where a grain of radius r touching the bed surface from above has its centre.
 struct BedSurface {
   double height;    // centre height of a grain resting on the bed at this x
@@ -121,6 +129,16 @@ class BedPlane {
     return touch;
   }
 
+  // the geometry query: the plane, if the grain at p is within `margin` of it
+  int near(const Vec3 &p, double radius, double margin, BedNear *out, int max) const
+  {
+    const double gap = p[1] - radius - surface_;
+    if (gap >= margin || max < 1) return 0;
+    out[0].normal = Vec3(0.0, 1.0, 0.0);
+    out[0].gap = gap;
+    out[0].key = 0;
+    return 1;
+  }
   // the bed grains (for fix bedload/wall's bedfile): none
   long count() const { return 0; }
   Vec3 centre(long /*k*/) const { return Vec3(0.0, surface_, 0.0); }
@@ -244,6 +262,25 @@ class BedRow {
 
   static constexpr double kTouchTolerance = 1e-9;    // relative to the contact distance
 
+  // the geometry query: the bed grains within `margin` of the grain at p, in the order of
+  // their index along the row (at most max)
+  int near(const Vec3 &p, double radius, double margin, BedNear *out, int max) const
+  {
+    const double reach = radius + bed_radius_;
+    const long kmin = static_cast<long>(std::floor((p[0] - reach - margin - origin_) / spacing_));
+    const long kmax = static_cast<long>(std::ceil((p[0] + reach + margin - origin_) / spacing_));
+    int found = 0;
+    for (long k = kmin; k <= kmax && found < max; k++) {
+      const Vec3 out_of = p - centre(k);
+      const double distance = out_of.norm();
+      if (distance - reach >= margin || distance <= 0.0) continue;
+      out[found].normal = out_of / distance;
+      out[found].gap = distance - reach;
+      out[found].key = k;
+      found++;
+    }
+    return found;
+  }
   // the upper envelope of the circles of radius r + r_b around the bed grains
   BedSurface surface(double x, double radius) const
   {

@@ -20,6 +20,12 @@
 
 namespace BEDLOAD {
 
+// a sub-model's citation (nullptr: none), once per LAMMPS instance (citeme keeps each text once)
+inline void cite_once(LAMMPS_NS::LAMMPS *lmp, const char *citation)
+{
+  if (citation && lmp->citeme) lmp->citeme->add(citation);
+}
+
 inline void cite_model(LAMMPS_NS::LAMMPS *lmp)
 {
   static const char cite[] =

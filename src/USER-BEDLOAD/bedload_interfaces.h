@@ -12,11 +12,18 @@
      "bedload/observer"  CollisionObserver    fix bedload/collisions
      "bedload/collider"  (the pair itself)    pair bedload/restitution: it reports its
                                               collisions to a CollisionObserver
+     "bedload/contact_solve" const int        pair bedload/restitution with the walton
+                                              law (1): it solves every contact, the bed's
+                                              too, on the free velocities of the step, and
+                                              the integrator then moves the grains with the
+                                              post-contact velocities (Moreau-Jean)
 ------------------------------------------------------------------------- */
 
 #ifndef BEDLOAD_INTERFACES_H
 #define BEDLOAD_INTERFACES_H
 
+#include "bedload_bed.h"
+#include "bedload_contact_law.h"
 #include "bedload_kernels.h"
 
 namespace BEDLOAD {
@@ -25,6 +32,7 @@ constexpr const char *kFluidInterface = "bedload/fluid";
 constexpr const char *kBedInterface = "bedload/bed";
 constexpr const char *kObserverInterface = "bedload/observer";
 constexpr const char *kColliderInterface = "bedload/collider";
+constexpr const char *kContactSolveInterface = "bedload/contact_solve";
 
 // The bed as a constraint on grains another style moves (atom indices i of local grains).
 class BedConstraint {
@@ -35,6 +43,11 @@ class BedConstraint {
   // a grain resting on the bed loses its velocity into the bed, without being moved (a
   // flying grain's is an impact, for the bed's own step); true if it changed
   virtual bool hold_on_bed(int i) = 0;
+  // the geometry query of the frictional solve: what of the bed local grain i is within
+  // `margin` (length) of, at most max (0: not a grain of the bed's group, or clear of it)
+  virtual int bed_near(int i, double margin, BedNear *out, int max) = 0;
+  // the bed's contact law (per bed: fix bedload/wall's keyword contact)
+  virtual const ContactLaw &bed_contact_law() const = 0;
 
  protected:
   // not deleted through the interface (the style that offers it owns itself); non-virtual,

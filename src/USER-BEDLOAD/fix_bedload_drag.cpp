@@ -22,6 +22,7 @@
 #include "input.h"
 #include "memory.h"
 #include "modify.h"
+#include "pair.h"
 #include "update.h"
 #include "utils.h"
 #include "variable.h"
@@ -78,7 +79,7 @@ FixBedloadDrag::FixBedloadDrag(LAMMPS *lmp, int narg, char **arg) :
     fluid_state(nullptr), flow_height(nullptr),
     nmax_state(0), force_local{0, 0, 0, 0, 0, 0}, force_total{0, 0, 0, 0, 0, 0},
     force_reduced(false), first_half_loop(nullptr), second_half_loop(nullptr),
-    store_outputs_loop(nullptr)
+    store_outputs_loop(nullptr), free_step_loop(nullptr), contact_solve_step(false), rotate(false)
 {
   BEDLOAD::cite_model(lmp);
   BEDLOAD::require_sphere_grains(lmp, "fix bedload/drag");
@@ -350,6 +351,11 @@ void FixBedloadDrag::init()
 
   find_flow_variables();
   check_grains();
+  // a contact solve on the free velocities (bedload_interfaces.h): Moreau-Jean's order
+  int dim = 0;
+  contact_solve_step =
+      force->pair && force->pair->extract(BEDLOAD::kContactSolveInterface, dim) != nullptr;
+  rotate = atom->omega_flag && atom->torque_flag;
 }
 
 /* ----------------------------------------------------------------------
@@ -455,13 +461,60 @@ void FixBedloadDrag::setup(int /*vflag*/)
 void FixBedloadDrag::initial_integrate(int /*vflag*/)
 {
   if (flow_num_variables > 0) evaluate_flow_variables();
+  if (contact_solve_step) {
+    // Moreau-Jean: every smooth force's velocity change of the whole step now; the contact
+    // solve then gives the post-contact velocities, final_integrate moves the grains
+    (this->*free_step_loop)();
+    if (rotate) rotate_by(dtv);
+    return;
+  }
   (this->*first_half_loop)();
+  if (rotate) rotate_by(dtf);
 }
 
 void FixBedloadDrag::final_integrate()
 {
+  if (contact_solve_step) {
+    move_with_velocities();
+    return;
+  }
   if (flow_num_variables > 0) evaluate_flow_variables();
   (this->*second_half_loop)();
+  if (rotate) rotate_by(dtf);
+}
+
+/* ----------------------------------------------------------------------
+   spins: omega += h torque / I, I = (2/5) m r^2, the grain's own moment of inertia
+   (the fluid adds no rotational inertia, and exerts no torque): the torques of any
+   other style (pair granular) are integrated as fix nve/sphere does
+------------------------------------------------------------------------- */
+
+void FixBedloadDrag::rotate_by(double h)
+{
+  double **omega = atom->omega;
+  double **torque = atom->torque;
+  const double *radius = atom->radius, *rmass = atom->rmass;
+  const int *mask = atom->mask;
+  const int nlocal = (igroup == atom->firstgroup) ? atom->nfirst : atom->nlocal;
+  for (int i = 0; i < nlocal; i++) {
+    if (!(mask[i] & groupbit)) continue;
+    const double *t = torque[i];
+    if (t[0] == 0.0 && t[1] == 0.0 && t[2] == 0.0) continue;
+    const double scale = h / (0.4 * rmass[i] * radius[i] * radius[i]);
+    for (int k = 0; k < 3; k++) omega[i][k] += scale * t[k];
+  }
+}
+
+// Moreau-Jean: positions move with the post-contact velocities, x += dt v
+void FixBedloadDrag::move_with_velocities()
+{
+  double **x = atom->x;
+  double **v = atom->v;
+  const int *mask = atom->mask;
+  const int nlocal = (igroup == atom->firstgroup) ? atom->nfirst : atom->nlocal;
+  for (int i = 0; i < nlocal; i++)
+    if (mask[i] & groupbit)
+      for (int k = 0; k < 3; k++) x[i][k] += dtv * v[i][k];
 }
 
 /* ----------------------------------------------------------------------
@@ -506,9 +559,11 @@ template <class Flow, class Law> void FixBedloadDrag::select_loops()
   if (!problem.empty()) error->all(FLERR, "fix bedload/drag: {}", problem);
   first_half_loop = weight_on ? &FixBedloadDrag::first_half<Flow, Law, true>
                               : &FixBedloadDrag::first_half<Flow, Law, false>;
-  second_half_loop = weight_on ? &FixBedloadDrag::second_half<Flow, Law, true>
-                               : &FixBedloadDrag::second_half<Flow, Law, false>;
+  second_half_loop = weight_on ? &FixBedloadDrag::second_half<Flow, Law, true, false>
+                               : &FixBedloadDrag::second_half<Flow, Law, false, false>;
   store_outputs_loop = &FixBedloadDrag::store_outputs<Flow, Law>;
+  free_step_loop = weight_on ? &FixBedloadDrag::second_half<Flow, Law, true, true>
+                             : &FixBedloadDrag::second_half<Flow, Law, false, true>;
 }
 
 /* ----------------------------------------------------------------------
@@ -688,7 +743,7 @@ template <class Flow, class Law, bool WEIGHT> void FixBedloadDrag::first_half()
    trapezoidal rule (second order) and the stiff limit relaxes to the terminal state
 ------------------------------------------------------------------------- */
 
-template <class Flow, class Law, bool WEIGHT> void FixBedloadDrag::second_half()
+template <class Flow, class Law, bool WEIGHT, bool FREE> void FixBedloadDrag::second_half()
 {
   double **x = atom->x;
   double **v = atom->v;
@@ -703,13 +758,16 @@ template <class Flow, class Law, bool WEIGHT> void FixBedloadDrag::second_half()
   Vec3 drag_sum = Vec3::Zero();
   Vec3 weight_sum = Vec3::Zero();
 
+  // FREE: the free step of Moreau-Jean's order, both halves at once with the forces and
+  // the flow of the start of the step, positions left (final_integrate moves them)
   const auto flow_at = [&](int j) {
-    return flow_velocity(profile, j);
+    return FREE ? start_flow_velocity(profile, j) : flow_velocity(profile, j);
   };
 
   int i = 0;
   while (i < nlocal) {
     const int n = gather_block<WEIGHT>(i, nlocal, lanes, index, flow_at, &weight_sum);
+    if (FREE) BEDLOAD::first_half_lanes<BEDLOAD::drags<Law>()>(lanes, law, dtv, n);
     BEDLOAD::second_half_lanes<BEDLOAD::drags<Law>()>(lanes, law, dtf, n);
     for (int l = 0; l < n; l++) {
       const int j = index[l];

@@ -108,6 +108,16 @@ class FixBedloadDrag : public Fix {
   void (FixBedloadDrag::*first_half_loop)();
   void (FixBedloadDrag::*second_half_loop)();
   void (FixBedloadDrag::*store_outputs_loop)();
+  void (FixBedloadDrag::*free_step_loop)();
+
+  // the order of the step (doc/fix_bedload_drag.rst, "Order of work in a step"): with a
+  // contact solve that takes the free velocities (pair bedload/restitution, walton law),
+  // the whole free step first and the move after it (Moreau-Jean); otherwise the two half
+  // steps around the forces. Spins (atom_style sphere) take the torques of other styles.
+  bool contact_solve_step;
+  bool rotate;
+  void rotate_by(double h);
+  void move_with_velocities();
 
   void parse_args(int narg, char **arg);
   int read_values(const std::string &keyword, const BEDLOAD::SubModelInfo &info, int first,
@@ -137,7 +147,7 @@ class FixBedloadDrag : public Fix {
   template <class Flow> BEDLOAD::Vec3 flow_velocity(const Flow &flow, int i) const;
   template <class Flow> BEDLOAD::Vec3 start_flow_velocity(const Flow &flow, int i) const;
   template <class Flow, class Law, bool WEIGHT> void first_half();
-  template <class Flow, class Law, bool WEIGHT> void second_half();
+  template <class Flow, class Law, bool WEIGHT, bool FREE> void second_half();
   template <class Flow, class Law> void store_outputs();
 };
 

@@ -14,8 +14,10 @@
 #include "comm.h"
 #include "domain.h"
 #include "error.h"
+#include "force.h"
 #include "memory.h"
 #include "modify.h"
+#include "pair.h"
 #include "update.h"
 #include "utils.h"
 
@@ -54,8 +56,8 @@ constexpr double kHistogramRangeMin = 1e-100, kHistogramRangeMax = 1e100;
 constexpr int kRestartVersion = 2;
 
 const char *const kKeywords =
-    "plane, diameter, origin, sigma, restitution, coeffs, rest, maxcontacts, histogram, "
-    "events, bedfile";
+    "plane, diameter, origin, sigma, restitution, coeffs, contact, rest, maxcontacts, "
+    "histogram, events, bedfile";
 
 }    // namespace
 
@@ -64,12 +66,13 @@ const char *const kKeywords =
 FixBedloadWall::FixBedloadWall(LAMMPS *lmp, int narg, char **arg) :
     FixBedloadPerAtom(lmp, narg, arg, NCOL), bed_model(BEDLOAD::BED_BedFlat), plane(0.0),
     bed_diameter(0.0), origin(0.0), origin_set(false), height_sigma(0.0), sigma_set(false),
-    resolve_fn(nullptr), hold_and_save_fn(nullptr), keep_off_fn(nullptr), coeff_e(0.0),
-    coeff_f(0.0), coeffs_set(false), rest_speed(0.0), rest_auto(true), max_contacts(10), nbins(50),
-    vmax(0.0), lmax(0.0), hmax(0.0), vmax_set(false), lmax_set(false), hmax_set(false), sums{},
-    step_contacts(0), step_projected(0), step_max_contacts(0), reduced_sums{}, reduced_step{},
-    reduced_at(-1), clock(0.0), time_offset(0.0), restart_time_pending(false), restart_time(0.0),
-    restart_step(0), events_every(100), events_fp(nullptr)
+    resolve_fn(nullptr), hold_and_save_fn(nullptr), keep_off_fn(nullptr), near_fn(nullptr),
+    coeff_e(0.0), coeff_f(0.0), coeffs_set(false), solved_by_pair(false), rest_speed(0.0),
+    rest_auto(true), max_contacts(10), nbins(50), vmax(0.0), lmax(0.0), hmax(0.0), vmax_set(false),
+    lmax_set(false), hmax_set(false), sums{}, step_contacts(0), step_projected(0),
+    step_max_contacts(0), reduced_sums{}, reduced_step{}, reduced_at(-1), clock(0.0),
+    time_offset(0.0), restart_time_pending(false), restart_time(0.0), restart_step(0),
+    events_every(100), events_fp(nullptr)
 {
   BEDLOAD::cite_model(lmp);
   BEDLOAD::require_sphere_grains(lmp, kStyle);
@@ -221,6 +224,12 @@ void FixBedloadWall::parse_args(int narg, char **arg)
       coeff_f = number(iarg + 2, "restitution f (normal)", unit);
       restitution_given = true;
       iarg += 3;
+    } else if (strcmp(keyword, "contact") == 0) {
+      int used = 0;
+      const std::string problem =
+          BEDLOAD::read_contact_law("contact", arg + iarg + 1, narg - iarg - 1, bed_law, used);
+      if (!problem.empty()) error->all(FLERR, "{}: {}", kStyle, problem);
+      iarg += 1 + used;
     } else if (strcmp(keyword, "coeffs") == 0) {
       need("coeffs", 2, "file name");
       coeff_file = arg[iarg + 1];
@@ -278,12 +287,27 @@ void FixBedloadWall::parse_args(int narg, char **arg)
                "fix bedload/wall: keywords 'restitution' and 'coeffs' both set the restitution "
                "coefficients (restitution {} {}, coeffs {} {}); give one of them",
                coeff_e, coeff_f, coeff_file, coeff_name);
+  const bool contact_given = seen.count("contact") > 0;
+  if (contact_given && (restitution_given || !coeff_file.empty()))
+    error->all(FLERR,
+               "fix bedload/wall: keyword 'contact' sets the bed's contact law; give it without "
+               "'restitution' or 'coeffs'");
   if (!coeff_file.empty()) read_coeffs(coeff_file, coeff_name);
-  coeffs_set = restitution_given || !coeff_file.empty();
+  if (contact_given && !bed_law.frictional()) {
+    coeff_e = bed_law.restitution.e;
+    coeff_f = bed_law.restitution.f;
+    restitution_given = true;
+  }
+  if (!bed_law.frictional()) {
+    bed_law.restitution.e = coeff_e;
+    bed_law.restitution.f = coeff_f;
+  }
+  coeffs_set = restitution_given || !coeff_file.empty() || bed_law.frictional();
   if (!coeffs_set)
     error->all(FLERR,
                "fix bedload/wall: give the restitution coefficients: keyword "
-               "'restitution e f' or 'coeffs file name'");
+               "'restitution e f' or 'coeffs file name' (or a contact law: 'contact walton e_n "
+               "mu beta0')");
 
   if (traits.has_grains) {
     if (bed_diameter <= 0.0)
@@ -472,6 +496,7 @@ template <class Model> void FixBedloadWall::select_loops()
   resolve_fn = &FixBedloadWall::resolve_contacts<Model>;
   hold_and_save_fn = &FixBedloadWall::hold_resting_and_save<Model>;
   keep_off_fn = &FixBedloadWall::keep_off<Model>;
+  near_fn = &FixBedloadWall::near_bed<Model>;
 }
 
 template <class Model> void FixBedloadWall::build_bed_as()
@@ -603,6 +628,23 @@ void FixBedloadWall::init()
       break;
     }
   }
+  // the walton law: the pair's frictional solve takes the bed's contacts (Moreau-Jean)
+  int dim = 0;
+  solved_by_pair = force->pair && force->pair->extract(BEDLOAD::kContactSolveInterface, dim);
+  if (bed_law.frictional() && !solved_by_pair)
+    error->all(FLERR,
+               "fix bedload/wall: 'contact walton' needs pair bedload/restitution with the walton "
+               "law (pair_coeff I J walton e_n mu beta0), whose contact solve takes the bed's "
+               "contacts");
+  if (solved_by_pair && !bed_law.frictional())
+    error->all(FLERR,
+               "fix bedload/wall: pair bedload/restitution uses the walton law (friction and "
+               "rotation): give the bed a walton law too, keyword 'contact walton e_n mu beta0' "
+               "(instead of 'restitution' or 'coeffs')");
+  if (bed_law.frictional()) {
+    BEDLOAD::cite_once(lmp, BEDLOAD::ContactWalton::citation());
+    return;    // the pair's rest rule; no histograms of rebounds
+  }
   const double gravity = fluid.gravity;
   if (rest_auto && gravity <= 0.0)
     error->all(FLERR,
@@ -655,6 +697,7 @@ void FixBedloadWall::save_start(int i)
 void FixBedloadWall::post_integrate()
 {
   step_contacts = step_projected = step_max_contacts = 0;
+  if (solved_by_pair) return;    // the bed is a geometry for the pair's solve
   (this->*resolve_fn)();
 }
 
@@ -854,7 +897,7 @@ double FixBedloadWall::unwrapped_x(int i, double x) const
 
 void FixBedloadWall::end_of_step()
 {
-  (this->*hold_and_save_fn)();
+  if (!solved_by_pair) (this->*hold_and_save_fn)();
   clock += update->dt;
   if (!events_path.empty() && update->ntimestep % events_every == 0) flush_events();
 }
@@ -889,6 +932,20 @@ bool FixBedloadWall::hold_on_bed(int i)
   // only a resting grain: the others' velocity into the bed is an impact, for the next step
   if (!(atom->mask[i] & groupbit) || peratom[i][COL_STATE] != BEDLOAD::GRAIN_RESTING) return false;
   return (this->*keep_off_fn)(i, false);
+}
+
+int FixBedloadWall::bed_near(int i, double margin, BEDLOAD::BedNear *out, int max)
+{
+  if (!(atom->mask[i] & groupbit)) return 0;
+  return (this->*near_fn)(i, margin, out, max);
+}
+
+template <class Model>
+int FixBedloadWall::near_bed(int i, double margin, BEDLOAD::BedNear *out, int max)
+{
+  const typename Model::Geometry &bed = geometries.of(static_cast<const Model *>(nullptr));
+  const double *x = atom->x[i];
+  return bed.near(Vec3(x[0], x[1], x[2]), atom->radius[i], margin, out, max);
 }
 
 // a grain touching the bed keeps no velocity into it and, with move, is put on its surface

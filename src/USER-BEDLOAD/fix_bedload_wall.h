@@ -77,6 +77,10 @@ class FixBedloadWall : public FixBedloadPerAtom, public BEDLOAD::BedConstraint {
   // this fix in the next step). True if the grain changed.
   bool keep_off_bed(int i) override;
   bool hold_on_bed(int i) override;
+  // the geometry query of the frictional solve (keyword contact walton): the pair solves
+  // the bed's contacts with its own, this fix then leaves positions and velocities alone
+  int bed_near(int i, double margin, BEDLOAD::BedNear *out, int max) override;
+  const BEDLOAD::ContactLaw &bed_contact_law() const override { return bed_law; }
 
  private:
   // bed: the bed style (a sub-model of bedload_bed_models.h) and its geometry
@@ -93,11 +97,14 @@ class FixBedloadWall : public FixBedloadPerAtom, public BEDLOAD::BedConstraint {
   void (FixBedloadWall::*resolve_fn)();
   void (FixBedloadWall::*hold_and_save_fn)();
   bool (FixBedloadWall::*keep_off_fn)(int, bool);
+  int (FixBedloadWall::*near_fn)(int, double, BEDLOAD::BedNear *, int);
   BEDLOAD::BedRules bed_rules;    // restitution, plane, maxcontacts
 
   // rebound and rest
   double coeff_e, coeff_f;    // tangential and normal restitution, Eq. 3
   bool coeffs_set;
+  BEDLOAD::ContactLaw bed_law;    // keyword contact (default: restitution e f)
+  bool solved_by_pair;            // the walton law: the pair's solve has the bed's contacts
   double rest_speed;              // normal rebound speed below which a grain rests (velocity)
   bool rest_auto;                 // threshold from the submerged weight: sqrt(2 g' 0.01 d)
   int max_contacts;               // per grain and step before the grain is placed on the bed
@@ -164,6 +171,7 @@ class FixBedloadWall : public FixBedloadPerAtom, public BEDLOAD::BedConstraint {
   template <class Model> void resolve_contacts();
   template <class Model> void hold_resting_and_save();
   template <class Model> bool keep_off(int i, bool move);
+  template <class Model> int near_bed(int i, double margin, BEDLOAD::BedNear *out, int max);
   double rest_threshold(int i) const;
   void record_contact(int i, double time, const BEDLOAD::Vec3 &at, const BEDLOAD::Vec3 &normal,
                       const BEDLOAD::Vec3 &v_in, const BEDLOAD::Vec3 &v_out);

@@ -45,9 +45,6 @@ using namespace LAMMPS_NS;
 using BEDLOAD::Vec3;
 
 namespace {
-// forward communication: x, v, path_start, changed | best event | contacts per grain |
-// v | x and the moved flag
-enum { COMM_STATE, COMM_BEST, COMM_COUNT, COMM_VEL, COMM_POS };
 constexpr double kNoEvent = std::numeric_limits<double>::infinity();
 constexpr double kSeparateKey = 2.0;    // push-aparts (keys in [2, 3)) after every collision
 constexpr int kDefaultRounds = 10;
@@ -65,36 +62,20 @@ constexpr double kEnergyRoundOff = 1e-12;
 // the velocity solve stops when no target is missed by more than this fraction of the
 // overlap tolerance per step (a miss of w leaves an overlap of w dt)
 constexpr double kVelocityTolerance = 0.01;
-// compute pair outputs (1-based in the doc page)
-enum {
-  OUT_COLLISIONS,
-  OUT_TOTAL,
-  OUT_ROUNDS,
-  OUT_SEPARATIONS,
-  OUT_EXHAUSTED,
-  OUT_CONTACTS,
-  OUT_VITER,
-  OUT_PITER,
-  OUT_OVERLAP,
-  OUT_MISSED,
-  OUT_UNCONVERGED,
-  OUT_FALLBACKS,
-  OUT_SOLVED,
-  NOUT
-};
 }    // namespace
 
 /* ---------------------------------------------------------------------- */
 
 PairBedloadRestitution::PairBedloadRestitution(LAMMPS *lmp) :
-    Pair(lmp), e_p(nullptr), f_p(nullptr), cut(nullptr), maxrad(nullptr),
-    max_rounds(kDefaultRounds), overlap_tolerance(0.01), solve_enabled(true),
-    max_iterations(kDefaultIterations), rest_auto(true), rest_speed_set(0.0), path_start(nullptr),
-    best_tau(nullptr), best_partner(nullptr), best_index(nullptr), changed(nullptr),
-    recompute(nullptr), nmax_work(0), total_collisions(0.0), frozen_groupbit(0),
-    comm_mode(COMM_STATE), last_impulse_step(-1), solve_count(nullptr), v_before(nullptr),
-    contact_start(nullptr), solve_out{}, run_missed(0.0), total_missed(0.0), total_unconverged(0.0),
-    total_fallbacks(0.0), missed_warned(false), bed(nullptr), observer(nullptr)
+    Pair(lmp), e_p(nullptr), f_p(nullptr), cut(nullptr), law_id(nullptr), mu(nullptr),
+    beta0(nullptr), frictional(0), maxrad(nullptr), max_rounds(kDefaultRounds),
+    overlap_tolerance(0.01), solve_enabled(true), max_iterations(kDefaultIterations),
+    rest_auto(true), rest_speed_set(0.0), path_start(nullptr), best_tau(nullptr),
+    best_partner(nullptr), best_index(nullptr), changed(nullptr), recompute(nullptr), nmax_work(0),
+    total_collisions(0.0), frozen_groupbit(0), comm_mode(COMM_STATE), last_impulse_step(-1),
+    solve_count(nullptr), v_before(nullptr), contact_start(nullptr), solve_out{}, run_missed(0.0),
+    total_missed(0.0), total_unconverged(0.0), total_fallbacks(0.0), missed_warned(false),
+    friction_warm_step(-1), bed(nullptr), observer(nullptr)
 {
   BEDLOAD::cite_model(lmp);
   single_enable = 0;
@@ -117,6 +98,9 @@ PairBedloadRestitution::~PairBedloadRestitution()
     memory->destroy(e_p);
     memory->destroy(f_p);
     memory->destroy(cut);
+    memory->destroy(law_id);
+    memory->destroy(mu);
+    memory->destroy(beta0);
     delete[] maxrad;
   }
 }
@@ -134,6 +118,14 @@ void PairBedloadRestitution::allocate()
   memory->create(e_p, n + 1, n + 1, "pair:e_p");
   memory->create(f_p, n + 1, n + 1, "pair:f_p");
   memory->create(cut, n + 1, n + 1, "pair:cut");
+  memory->create(law_id, n + 1, n + 1, "pair:law_id");
+  memory->create(mu, n + 1, n + 1, "pair:mu");
+  memory->create(beta0, n + 1, n + 1, "pair:beta0");
+  for (int i = 0; i <= n; i++)
+    for (int j = 0; j <= n; j++) {
+      law_id[i][j] = BEDLOAD::ContactRestitutionId;
+      mu[i][j] = beta0[i][j] = 0.0;
+    }
   maxrad = new double[n + 1];
 }
 
@@ -215,26 +207,53 @@ void PairBedloadRestitution::settings(int narg, char **arg)
 
 /* ----------------------------------------------------------------------
    pair_coeff I J e_p f_p
+   pair_coeff I J restitution e_p f_p
+   pair_coeff I J walton e_n mu beta0
 ------------------------------------------------------------------------- */
 
 void PairBedloadRestitution::coeff(int narg, char **arg)
 {
   static const char *const kStyle = "pair bedload/restitution";
-  if (narg != 4)
-    error->all(FLERR, "pair_coeff for {} needs I J e_p f_p, got {} values", kStyle, narg);
+  const bool named = narg >= 3 &&
+      BEDLOAD::find_model(BEDLOAD::contact_laws(), BEDLOAD::kNumContactLaws, arg[2]) >= 0;
+  if (!named && narg != 4)
+    error->all(FLERR,
+               "pair_coeff for {} needs I J e_p f_p, got {} values (or I J walton e_n mu beta0, "
+               "I J restitution e_p f_p)",
+               kStyle, narg);
   if (!allocated) allocate();
   int ilo, ihi, jlo, jhi;
   utils::bounds(FLERR, arg[0], 1, atom->ntypes, ilo, ihi, error);
   utils::bounds(FLERR, arg[1], 1, atom->ntypes, jlo, jhi, error);
-  const double e = BEDLOAD::number_arg(lmp, kStyle, "pair_coeff e_p (tangential restitution)",
-                                       arg[2], BEDLOAD::between(0.0, 1.0));
-  const double f = BEDLOAD::number_arg(lmp, kStyle, "pair_coeff f_p (normal restitution)", arg[3],
-                                       BEDLOAD::between(0.0, 1.0));
+  BEDLOAD::ContactLaw law;
+  if (named) {
+    int used = 0;
+    const std::string problem =
+        BEDLOAD::read_contact_law("pair_coeff", arg + 2, narg - 2, law, used);
+    if (!problem.empty()) error->all(FLERR, "{}: {}", kStyle, problem);
+    if (2 + used != narg)
+      error->all(FLERR, "pair_coeff for {} with the {} law needs I J {} {}, got {} values", kStyle,
+                 arg[2], arg[2], BEDLOAD::contact_laws()[law.id].usage, narg);
+  } else {
+    law.restitution.e = BEDLOAD::number_arg(lmp, kStyle, "pair_coeff e_p (tangential restitution)",
+                                            arg[2], BEDLOAD::between(0.0, 1.0));
+    law.restitution.f = BEDLOAD::number_arg(lmp, kStyle, "pair_coeff f_p (normal restitution)",
+                                            arg[3], BEDLOAD::between(0.0, 1.0));
+  }
   int count = 0;
   for (int i = ilo; i <= ihi; i++)
     for (int j = std::max(jlo, i); j <= jhi; j++) {
-      e_p[i][j] = e;
-      f_p[i][j] = f;
+      law_id[i][j] = law.id;
+      if (law.frictional()) {
+        e_p[i][j] = 0.0;
+        f_p[i][j] = law.walton.e_n;
+        mu[i][j] = law.walton.mu;
+        beta0[i][j] = law.walton.beta0;
+      } else {
+        e_p[i][j] = law.restitution.e;
+        f_p[i][j] = law.restitution.f;
+        mu[i][j] = beta0[i][j] = 0.0;
+      }
       setflag[i][j] = 1;
       count++;
     }
@@ -254,6 +273,7 @@ void PairBedloadRestitution::init_style()
                "pair bedload/restitution requires ghost velocities: use 'comm_modify vel yes'");
   if (force->newton_pair == 0 && comm->nprocs > 1)
     error->warning(FLERR, "pair bedload/restitution does not use newton_pair; ignoring it");
+  check_frictional();
   BEDLOAD::request_half_newtoff_neighbor_list(neighbor, this, instance_me);
   if (neighbor->delay > 0 || neighbor->every > 1 || !neighbor->dist_check)
     error->warning(FLERR,
@@ -369,12 +389,19 @@ double PairBedloadRestitution::init_one(int i, int j)
 {
   if (setflag[i][j] == 0) {
     // mixing (LAMMPS has checked that every type has its own coefficients): geometric
-    // mean, as LAMMPS mixes energies
+    // mean, as LAMMPS mixes energies; beta0 (from -1 to 1) arithmetic
+    // (one law on every type pair: init_style checked it)
+    law_id[i][j] = law_id[i][i];
     e_p[i][j] = std::sqrt(e_p[i][i] * e_p[j][j]);
     f_p[i][j] = std::sqrt(f_p[i][i] * f_p[j][j]);
+    mu[i][j] = std::sqrt(mu[i][i] * mu[j][j]);
+    beta0[i][j] = 0.5 * (beta0[i][i] + beta0[j][j]);
   }
   e_p[j][i] = e_p[i][j];
   f_p[j][i] = f_p[i][j];
+  law_id[j][i] = law_id[i][j];
+  mu[j][i] = mu[i][j];
+  beta0[j][i] = beta0[i][j];
   cut[i][j] = cut[j][i] = maxrad[i] + maxrad[j];
   return cut[i][j];
 }
@@ -616,6 +643,10 @@ void PairBedloadRestitution::find_changed_events(int &rest_seen)
 void PairBedloadRestitution::compute(int eflag, int vflag)
 {
   ev_init(eflag, vflag);
+  if (frictional) {
+    friction_step();
+    return;
+  }
   grow_work();
   double **x = atom->x;
   double **v = atom->v;
@@ -1246,6 +1277,15 @@ int PairBedloadRestitution::pack_forward_comm(int n, int *list_send, double *buf
     }
     return m;
   }
+  if (comm_mode == COMM_VEL_OMEGA) {
+    double **omega = atom->omega;
+    for (int k = 0; k < n; k++) {
+      const int j = list_send[k];
+      for (int d = 0; d < 3; d++) buf[m++] = v[j][d];
+      for (int d = 0; d < 3; d++) buf[m++] = omega[j][d];
+    }
+    return m;
+  }
   double dx = 0.0, dy = 0.0, dz = 0.0;
   if (pbc_flag) {
     dx = pbc[0] * domain->xprd;
@@ -1298,6 +1338,14 @@ void PairBedloadRestitution::unpack_forward_comm(int n, int first, double *buf)
       v[i][0] = buf[m++];
       v[i][1] = buf[m++];
       v[i][2] = buf[m++];
+    }
+    return;
+  }
+  if (comm_mode == COMM_VEL_OMEGA) {
+    double **omega = atom->omega;
+    for (int i = first; i < last; i++) {
+      for (int d = 0; d < 3; d++) v[i][d] = buf[m++];
+      for (int d = 0; d < 3; d++) omega[i][d] = buf[m++];
     }
     return;
   }
@@ -1356,6 +1404,9 @@ void PairBedloadRestitution::write_restart(FILE *fp)
       if (setflag[i][j]) {
         fwrite(&e_p[i][j], sizeof(double), 1, fp);
         fwrite(&f_p[i][j], sizeof(double), 1, fp);
+        fwrite(&law_id[i][j], sizeof(int), 1, fp);
+        fwrite(&mu[i][j], sizeof(double), 1, fp);
+        fwrite(&beta0[i][j], sizeof(double), 1, fp);
       }
     }
 }
@@ -1373,9 +1424,25 @@ void PairBedloadRestitution::read_restart(FILE *fp)
         if (me == 0) {
           utils::sfread(FLERR, &e_p[i][j], sizeof(double), 1, fp, nullptr, error);
           utils::sfread(FLERR, &f_p[i][j], sizeof(double), 1, fp, nullptr, error);
+          utils::sfread(FLERR, &law_id[i][j], sizeof(int), 1, fp, nullptr, error);
+          utils::sfread(FLERR, &mu[i][j], sizeof(double), 1, fp, nullptr, error);
+          utils::sfread(FLERR, &beta0[i][j], sizeof(double), 1, fp, nullptr, error);
         }
         MPI_Bcast(&e_p[i][j], 1, MPI_DOUBLE, 0, world);
         MPI_Bcast(&f_p[i][j], 1, MPI_DOUBLE, 0, world);
+        MPI_Bcast(&law_id[i][j], 1, MPI_INT, 0, world);
+        MPI_Bcast(&mu[i][j], 1, MPI_DOUBLE, 0, world);
+        MPI_Bcast(&beta0[i][j], 1, MPI_DOUBLE, 0, world);
+        if (law_id[i][j] != BEDLOAD::ContactRestitutionId &&
+            law_id[i][j] != BEDLOAD::ContactWaltonId)
+          error->all(FLERR,
+                     "pair bedload/restitution: the restart file holds contact law {}, not one "
+                     "of this version's (a damaged or foreign restart file)",
+                     law_id[i][j]);
+        BEDLOAD::check_value(lmp, "pair bedload/restitution", "the restart file's mu", mu[i][j],
+                             BEDLOAD::non_negative());
+        BEDLOAD::check_value(lmp, "pair bedload/restitution", "the restart file's beta0",
+                             beta0[i][j], BEDLOAD::between(-1.0, 1.0));
         BEDLOAD::check_value(lmp, "pair bedload/restitution", "the restart file's e_p", e_p[i][j],
                              BEDLOAD::between(0.0, 1.0));
         BEDLOAD::check_value(lmp, "pair bedload/restitution", "the restart file's f_p", f_p[i][j],
@@ -1384,16 +1451,30 @@ void PairBedloadRestitution::read_restart(FILE *fp)
     }
 }
 
+// a type pair's coefficients as pair_coeff takes them after I J
+static void write_law(FILE *fp, int law, double e, double f, double mu, double beta0)
+{
+  if (law == BEDLOAD::ContactWaltonId)
+    fprintf(fp, "walton %.15g %.15g %.15g\n", f, mu, beta0);
+  else
+    fprintf(fp, "%.15g %.15g\n", e, f);
+}
+
 void PairBedloadRestitution::write_data(FILE *fp)
 {
-  for (int i = 1; i <= atom->ntypes; i++) fprintf(fp, "%d %.15g %.15g\n", i, e_p[i][i], f_p[i][i]);
+  for (int i = 1; i <= atom->ntypes; i++) {
+    fprintf(fp, "%d ", i);
+    write_law(fp, law_id[i][i], e_p[i][i], f_p[i][i], mu[i][i], beta0[i][i]);
+  }
 }
 
 void PairBedloadRestitution::write_data_all(FILE *fp)
 {
   for (int i = 1; i <= atom->ntypes; i++)
-    for (int j = i; j <= atom->ntypes; j++)
-      fprintf(fp, "%d %d %.15g %.15g\n", i, j, e_p[i][j], f_p[i][j]);
+    for (int j = i; j <= atom->ntypes; j++) {
+      fprintf(fp, "%d %d ", i, j);
+      write_law(fp, law_id[i][j], e_p[i][j], f_p[i][j], mu[i][j], beta0[i][j]);
+    }
 }
 
 /* ---------------------------------------------------------------------- */
@@ -1409,8 +1490,12 @@ void *PairBedloadRestitution::extract(const char *name, int &dim)
   dim = 0;
   // a style that resolves collisions and reports them to a BEDLOAD::CollisionObserver
   if (strcmp(name, BEDLOAD::kColliderInterface) == 0) return this;
+  // the walton law: this style solves every contact on the free velocities of the step
+  if (strcmp(name, BEDLOAD::kContactSolveInterface) == 0) return frictional ? &frictional : nullptr;
   dim = 2;
   if (strcmp(name, "e_p") == 0) return e_p;
   if (strcmp(name, "f_p") == 0) return f_p;
+  if (strcmp(name, "mu") == 0) return mu;
+  if (strcmp(name, "beta0") == 0) return beta0;
   return nullptr;
 }

@@ -19,9 +19,12 @@ PairStyle(bedload/restitution,PairBedloadRestitution);
 #include "pair.h"
 
 #include "bedload_contact.h"
+#include "bedload_contact_law.h"
+#include "bedload_friction_solve.h"
 #include "bedload_interfaces.h"
 #include "bedload_kernels.h"
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <unordered_map>
@@ -55,9 +58,35 @@ class PairBedloadRestitution : public Pair {
   // contact solve
   enum EventKind { EVENT_NONE = 0, EVENT_COLLIDE = 1, EVENT_SEPARATE = 2, EVENT_REST = 3 };
   void setup() override;
+  // forward communication: x, v, path_start, changed | best event | contacts per grain |
+  // v | x and the moved flag | v and omega (the walton law's solve)
+  enum CommMode { COMM_STATE, COMM_BEST, COMM_COUNT, COMM_VEL, COMM_POS, COMM_VEL_OMEGA };
+  // compute pair outputs (1-based in the doc page)
+  enum Output {
+    OUT_COLLISIONS,
+    OUT_TOTAL,
+    OUT_ROUNDS,
+    OUT_SEPARATIONS,
+    OUT_EXHAUSTED,
+    OUT_CONTACTS,
+    OUT_VITER,
+    OUT_PITER,
+    OUT_OVERLAP,
+    OUT_MISSED,
+    OUT_UNCONVERGED,
+    OUT_FALLBACKS,
+    OUT_SOLVED,
+    NOUT
+  };
 
  private:
   double **e_p, **f_p, **cut;
+  // the contact law of each type pair (BEDLOAD::ContactLawId); with walton, f_p holds e_n
+  int **law_id;
+  double **mu, **beta0;
+  // the walton law on any type pair: every contact of a step, the bed's too, in one
+  // frictional solve on the free velocities (Moreau-Jean: doc page, "Friction and rotation")
+  int frictional;
   double *maxrad;    // largest grain radius per type (for the neighbor cutoff)
   int max_rounds;
   double overlap_tolerance;    // overlap left alone, as a fraction of r_i + r_j
@@ -128,6 +157,34 @@ class PairBedloadRestitution : public Pair {
   double kinetic_energy_in_solve();
   double rest_speed(int a, int b) const;
   void warn_missed(bool at_end);
+
+  // the frictional step (pair_bedload_restitution_friction.cpp)
+  void friction_step();
+  void friction_contacts(double margin_fraction);
+  void friction_targets(bool restitution);
+  void friction_warm_start();
+  int friction_solve(double tolerance, bool &converged);
+  void friction_keep_warm();
+  double friction_energy();
+  void friction_restore();
+  int friction_positions(double &worst);
+  BEDLOAD::SolveBodies solve_bodies();
+  void check_frictional();
+  std::vector<BEDLOAD::FrictionContact> fcontacts;
+  struct FrictionInfo {    // what the solve's contacts do not hold themselves
+    std::uint64_t key;     // warm starts: the pair's atom IDs (or the grain's and bed's)
+    double gap;            // surface to surface at the start of the step (length)
+    double e_n, beta0;     // the contact's law
+    double rest;           // rest speed (velocity)
+    BEDLOAD::Vec3 u0;      // contact-point relative velocity before the solve
+    bool impacting;
+  };
+  std::vector<FrictionInfo> finfo;
+  BEDLOAD::SolveAdjacency fadj;
+  std::vector<double> f_inv_mass, f_inv_inertia;
+  std::vector<double> f_before;    // local grains: v and omega before the solve (6 each)
+  std::unordered_map<std::uint64_t, std::array<double, 4>> friction_warm;
+  bigint friction_warm_step;
 
   BEDLOAD::FluidInertia fluid;    // of fix bedload/drag (none: zeros, the grains' own masses)
   BEDLOAD::BedConstraint *bed;    // for grains squeezed against the bed (or none)

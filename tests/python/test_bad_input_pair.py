@@ -143,6 +143,32 @@ BAD = [
      "pair_coeff for pair bedload/restitution needs I J e_p f_p, got 3 values"),
     ("coeff-five-values", coeff("* * 0.8 0.8 0.8"),
      "pair_coeff for pair bedload/restitution needs I J e_p f_p, got 5 values"),
+    # the walton law (pair_coeff I J walton e_n mu beta0)
+    ("walton-two-values", coeff("* * walton 0.5 0.4"),
+     PS + "keyword 'pair_coeff walton' needs 3 value(s): e_n mu beta0"),
+    ("walton-four-values", coeff("* * walton 0.5 0.4 0.0 0.1"),
+     "pair_coeff for pair bedload/restitution with the walton law needs I J walton e_n mu "
+     "beta0, got 7 values"),
+    ("walton-en-negative", coeff("* * walton -0.5 0.4 0.0"),
+     PS + "keyword 'pair_coeff walton' e_n (normal restitution) must be a number from 0 to 1, "
+     "got '-0.5'"),
+    ("walton-mu-nan", coeff("* * walton 0.5 nan 0.0"),
+     PS + "keyword 'pair_coeff walton' mu (friction coefficient) must be a finite number >= 0, "
+     "got 'nan'"),
+    ("walton-mu-1e400", coeff("* * walton 0.5 1e400 0.0"),
+     PS + "keyword 'pair_coeff walton' mu (friction coefficient) must be a finite number >= 0, "
+     "got '1e400'"),
+    ("walton-beta0-below-minus-1", coeff("* * walton 0.5 0.4 -1.5"),
+     PS + "keyword 'pair_coeff walton' beta0 (tangential restitution) must be a number from -1 "
+     "to 1, got '-1.5'"),
+    ("restitution-named-three-values", coeff("* * restitution 0.8 0.8 0.8"),
+     "pair_coeff for pair bedload/restitution with the restitution law needs I J restitution "
+     "e f, got 6 values"),
+    ("walton-and-restitution-types", [(COEFF, "pair_coeff 1 1 walton 0.5 0.4 0.0\n"
+                                               "pair_coeff 1 2 0.8 0.8\npair_coeff 2 2 0.8 0.8")],
+     PS + "1 type pair(s) have the walton law and 2 the restitution law"),
+    ("walton-mixed-laws", [(COEFF, "pair_coeff 1 1 walton 0.5 0.4 0.0\npair_coeff 2 2 0.8 0.8")],
+     PS + "1 type pair(s) have the walton law and 1 the restitution law"),
     ("coeff-type-out-of-range", coeff("3 3 0.8 0.8"), "Numeric index 3 is out of bounds"),
     ("coeff-reversed-types", coeff("2 1 0.8 0.8"), PS + "pair_coeff 2 1 sets no type pair"),
     ("coeff-missing-type-pair", coeff("1 1 0.8 0.8"), "All pair coeffs are not set"),

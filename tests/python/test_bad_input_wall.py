@@ -118,6 +118,36 @@ CASES = [
      f"{S}: diameter d_b must be a finite number > 0, got '4.9e-324'"),
     ("diameter-larger-than-box", wall(f"regular diameter 1e300 {RW}"),
      "must be a whole number of bed grain diameters d_b (1e+300)"),
+    # contact law (keyword contact)
+    ("contact-no-law", wall("regular diameter 0.5 contact"),
+     f"{S}: keyword 'contact' needs a contact law: restitution or walton"),
+    ("contact-unknown-law", wall("regular diameter 0.5 contact hertz 0.5 0.4 0"),
+     f"{S}: keyword 'contact' needs a contact law (restitution or walton), got 'hertz'"),
+    ("contact-walton-two-values", wall("regular diameter 0.5 contact walton 0.5 0.4"),
+     f"{S}: keyword 'contact walton' needs 3 value(s): e_n mu beta0"),
+    ("contact-walton-en-above-1", wall("regular diameter 0.5 contact walton 1.5 0.4 0"),
+     f"{S}: keyword 'contact walton' e_n (normal restitution) must be a number from 0 to 1, "
+     "got '1.5'"),
+    ("contact-walton-mu-negative", wall("regular diameter 0.5 contact walton 0.5 -0.4 0"),
+     f"{S}: keyword 'contact walton' mu (friction coefficient) must be a finite number >= 0, "
+     "got '-0.4'"),
+    ("contact-walton-mu-inf", wall("regular diameter 0.5 contact walton 0.5 inf 0"),
+     f"{S}: keyword 'contact walton' mu (friction coefficient) must be a finite number >= 0, "
+     "got 'inf'"),
+    ("contact-walton-beta0-above-1", wall("regular diameter 0.5 contact walton 0.5 0.4 1.2"),
+     f"{S}: keyword 'contact walton' beta0 (tangential restitution) must be a number from -1 "
+     "to 1, got '1.2'"),
+    ("contact-walton-beta0-text", wall("regular diameter 0.5 contact walton 0.5 0.4 rough"),
+     f"{S}: keyword 'contact walton' beta0 (tangential restitution) must be a number from -1 "
+     "to 1, got 'rough'"),
+    ("contact-restitution-e-nan", wall("regular diameter 0.5 contact restitution nan 0.4"),
+     f"{S}: keyword 'contact restitution' e (tangential restitution) must be a number from 0 "
+     "to 1, got 'nan'"),
+    ("contact-and-restitution", wall(f"regular diameter 0.5 {RW} contact walton 0.5 0.4 0"),
+     f"{S}: keyword 'contact' sets the bed's contact law; give it without 'restitution' or "
+     "'coeffs'"),
+    ("contact-walton-without-pair", wall("regular diameter 0.5 contact walton 0.5 0.4 0"),
+     f"{S}: 'contact walton' needs pair bedload/restitution with the walton law"),
     # restitution
     ("e-above-1", wall("regular diameter 0.5 restitution 1.3 0.4"),
      f"{S}: restitution e (tangential) must be a number from 0 to 1, got '1.3'"),

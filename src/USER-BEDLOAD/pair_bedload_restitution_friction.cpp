@@ -1,0 +1,500 @@
+/* ----------------------------------------------------------------------
+   BEDLOAD: Lagrangian bed-load sediment transport for LAMMPS.
+   pair bedload/restitution with the walton law (doc page, "Friction and
+   rotation"): one Moreau-Jean step of contact dynamics. fix bedload/drag
+   has given every grain its free velocity of the step (all smooth forces,
+   positions not yet moved); here every contact, grain-grain, grain-frozen
+   grain and grain-bed (fix bedload/wall's geometry query), is solved
+   together for its impulse in the exact Coulomb cone
+   (bedload_friction_solve.h), with the spins; fix bedload/drag then moves
+   the grains with these post-contact velocities. So a resting grain's
+   velocity is zero at the end of every step and it does not creep.
+------------------------------------------------------------------------- */
+
+#include "pair_bedload_restitution.h"
+
+#include "atom.h"
+#include "bedload_common.h"
+#include "bedload_compat.h"
+#include "comm.h"
+#include "error.h"
+#include "neigh_list.h"
+#include "neighbor.h"
+#include "update.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+using namespace LAMMPS_NS;
+using BEDLOAD::FrictionContact;
+using BEDLOAD::Vec3;
+
+namespace {
+// pairs closer than this fraction of r_i + r_j (or closing within two steps) are contacts
+constexpr double kNearFraction = 0.01;
+// the solve stops when no sweep changes a contact velocity by more than this fraction of
+// the step's velocity scale (the largest approach, or g' dt): at rest the warm start meets
+// it at once, and a resting grain moves by far less than 1e-6 d in 10^4 steps
+constexpr double kFrictionTolerance = 1e-6;
+constexpr double kEnergyRoundOff = 1e-12;
+constexpr int kMaxBedNear = 4;
+// post-stabilisation pushes overlaps above the tolerance back to this fraction of it
+constexpr double kPushTarget = 0.5;
+}    // namespace
+
+/* ----------------------------------------------------------------------
+   the walton law: on every type pair (a step is either event-driven or a
+   contact solve), with the spins of atom_style sphere
+------------------------------------------------------------------------- */
+
+void PairBedloadRestitution::check_frictional()
+{
+  frictional = 0;
+  const int n = atom->ntypes;
+  int walton = 0, restitution = 0;
+  for (int i = 1; i <= n; i++)
+    for (int j = i; j <= n; j++) {
+      if (!setflag[i][j]) continue;
+      if (law_id[i][j] == BEDLOAD::ContactWaltonId)
+        walton++;
+      else
+        restitution++;
+    }
+  if (walton == 0) return;
+  if (restitution > 0)
+    error->all(FLERR,
+               "pair bedload/restitution: {} type pair(s) have the walton law and {} the "
+               "restitution law; give every type pair the same law (the walton law's contact "
+               "solve and the restitution law's rounds do not share a step)",
+               walton, restitution);
+  if (!atom->omega_flag || !atom->torque_flag)
+    error->all(FLERR,
+               "pair bedload/restitution: the walton law needs per-atom angular velocity and "
+               "torque (atom_style sphere)");
+  frictional = 1;
+  BEDLOAD::cite_once(lmp, BEDLOAD::ContactWalton::citation());
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairBedloadRestitution::friction_step()
+{
+  grow_work();
+  const int nlocal = atom->nlocal;
+  const int nall = nlocal + atom->nghost;
+  const double dt = update->dt;
+  f_inv_mass.resize(nall);
+  f_inv_inertia.resize(nall);
+  for (int i = 0; i < nall; i++) {
+    const bool fixed = frozen(i);
+    f_inv_mass[i] = fixed ? 0.0 : 1.0 / inertial_mass(i);
+    f_inv_inertia[i] = fixed ? 0.0 : 1.0 / BEDLOAD::sphere_inertia(atom->rmass[i], atom->radius[i]);
+  }
+  friction_contacts(kNearFraction);
+
+  // velocity scale of the step: the fastest approach, or the submerged weight's g' dt
+  double scale = 0.0, worst_overlap = 0.0;
+  for (size_t k = 0; k < fcontacts.size(); k++) {
+    const FrictionContact &c = fcontacts[k];
+    scale = std::max(scale, -finfo[k].u0.dot(c.normal));
+    const double reach = atom->radius[c.a] + (c.b >= 0 ? atom->radius[c.b] : 0.0);
+    worst_overlap = std::max(worst_overlap, -finfo[k].gap / reach);
+  }
+  for (int i = 0; i < nlocal; i++)
+    if (solve_count[i] > 0.0 && !frozen(i) && fluid.gravity > 0.0)
+      scale = std::max(
+          scale, BEDLOAD::submerged_gravity(atom->rmass[i], 2.0 * atom->radius[i], fluid) * dt);
+  double local_max[2] = {scale, worst_overlap}, global_max[2] = {0.0, 0.0};
+  MPI_Allreduce(local_max, global_max, 2, MPI_DOUBLE, MPI_MAX, world);
+  const double tolerance = kFrictionTolerance * global_max[0];
+
+  // v and omega before the solve (the energy check's restart point)
+  double **v = atom->v;
+  double **omega = atom->omega;
+  f_before.resize(6 * static_cast<size_t>(nlocal));
+  for (int i = 0; i < nlocal; i++)
+    for (int k = 0; k < 3; k++) {
+      f_before[6 * i + k] = v[i][k];
+      f_before[6 * i + 3 + k] = omega[i][k];
+    }
+  const double energy_before = friction_energy();
+
+  friction_targets(true);
+  friction_warm_start();
+  bool converged = true;
+  int sweeps = friction_solve(tolerance, converged);
+  if (friction_energy() > energy_before * (1.0 + kEnergyRoundOff)) {
+    // simultaneous restitution gained energy: the step again without it (plastic impacts,
+    // sticking tangential targets), from a cold start, which cannot gain energy
+    friction_restore();
+    friction_targets(false);
+    sweeps += friction_solve(tolerance, converged);
+    total_fallbacks += 1.0;
+  }
+  if (!converged) total_unconverged += 1.0;
+  friction_keep_warm();
+  double worst_end = 0.0;
+  const int pushes = friction_positions(worst_end);
+
+  // impacts resolved: grain-grain contacts that rebounded (the bed's are the bed's)
+  double impacts = 0.0, contacts_here = 0.0;
+  for (size_t k = 0; k < fcontacts.size(); k++) {
+    const FrictionContact &c = fcontacts[k];
+    if (c.a < nlocal) contacts_here += 1.0;
+    if (c.b < 0 || !finfo[k].impacting || c.impulse_n <= 0.0) continue;
+    if (c.a < nlocal) impacts += 1.0;
+    if (observer) {
+      for (const int g : {c.a, c.b})
+        if (g < nlocal) observer->count(g);
+      if (c.a < nlocal) {
+        Vec3 point;
+        for (int d = 0; d < 3; d++) point[d] = atom->x[c.a][d] - c.lever_a * c.normal[d];
+        observer->record_point(point);
+      }
+    }
+  }
+  if (worst_end > overlap_tolerance * (1.0 + 1e-9)) {
+    run_missed += 1.0;
+    total_missed += 1.0;
+  }
+  total_collisions += impacts;
+  const bool root = comm->me == 0;
+  for (int k = 0; k < nextra; k++) pvector[k] = 0.0;
+  pvector[OUT_COLLISIONS] = impacts;
+  pvector[OUT_TOTAL] = total_collisions;
+  pvector[OUT_CONTACTS] = contacts_here;
+  pvector[OUT_VITER] = root ? sweeps : 0.0;
+  pvector[OUT_PITER] = root ? pushes : 0.0;
+  pvector[OUT_OVERLAP] = root ? std::max(global_max[1], worst_end) : 0.0;
+  pvector[OUT_MISSED] = root ? total_missed : 0.0;
+  pvector[OUT_UNCONVERGED] = root ? total_unconverged : 0.0;
+  pvector[OUT_FALLBACKS] = root ? total_fallbacks : 0.0;
+  pvector[OUT_SOLVED] = impacts;
+  if (update->ntimestep == update->laststep) warn_missed(true);
+}
+
+/* ----------------------------------------------------------------------
+   the contacts of the step: grain pairs closer than margin_fraction (r_a + r_b)
+   or closing within two steps, and what of the bed each local grain is that
+   near; each grain's count, ghosts' from their owners
+------------------------------------------------------------------------- */
+
+void PairBedloadRestitution::friction_contacts(double margin_fraction)
+{
+  double **x = atom->x;
+  double **v = atom->v;
+  double **omega = atom->omega;
+  const double *radius = atom->radius;
+  const tagint *tag = atom->tag;
+  const int *type = atom->type;
+  const int nlocal = atom->nlocal;
+  const int nall = nlocal + atom->nghost;
+  const double dt = update->dt;
+  fcontacts.clear();
+  finfo.clear();
+  for (int i = 0; i < nall; i++) solve_count[i] = 0.0;
+  auto velocity = [&](int i) {
+    return Vec3(v[i][0], v[i][1], v[i][2]);
+  };
+  auto spin = [&](int i) {
+    return Vec3(omega[i][0], omega[i][1], omega[i][2]);
+  };
+
+  const int inum = list->inum;
+  const int *ilist = list->ilist;
+  const int *numneigh = list->numneigh;
+  int **firstneigh = list->firstneigh;
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    for (int jj = 0; jj < numneigh[i]; jj++) {
+      const int j = firstneigh[i][jj] & NEIGHMASK;
+      if (tag[j] == tag[i] || (frozen(i) && frozen(j))) continue;
+      const int a = tag[i] < tag[j] ? i : j, b = tag[i] < tag[j] ? j : i;
+      const Vec3 r(x[a][0] - x[b][0], x[a][1] - x[b][1], x[a][2] - x[b][2]);
+      const double distance = r.norm();
+      const double reach = radius[a] + radius[b];
+      const Vec3 n = distance > 0.0 ? Vec3(r / distance) : Vec3(0.0, 1.0, 0.0);
+      const double approach = std::max(0.0, -(velocity(a) - velocity(b)).dot(n));
+      const double gap = distance - reach;
+      if (gap >= margin_fraction * reach + 2.0 * dt * approach) continue;
+      FrictionContact c;
+      c.a = a;
+      c.b = b;
+      c.normal = n;
+      c.lever_a = radius[a];
+      c.lever_b = radius[b];
+      c.mu = mu[type[a]][type[b]];
+      FrictionInfo info;
+      info.key = pair_key(tag[a], tag[b]);
+      info.gap = gap;
+      info.e_n = f_p[type[a]][type[b]];
+      info.beta0 = beta0[type[a]][type[b]];
+      info.rest = rest_speed(a, b);
+      BEDLOAD::ContactBodies lever;
+      lever.lever_a = c.lever_a;
+      lever.lever_b = c.lever_b;
+      info.u0 = BEDLOAD::contact_velocity(n, velocity(a), spin(a), velocity(b), spin(b), lever);
+      info.impacting = false;
+      fcontacts.push_back(c);
+      finfo.push_back(info);
+      if (a < nlocal) solve_count[a] += 1.0;
+      if (b < nlocal) solve_count[b] += 1.0;
+    }
+  }
+
+  // the bed: a partner of infinite mass at rest, with the bed's own law
+  if (bed) {
+    const BEDLOAD::ContactWalton law = bed->bed_contact_law().walton;
+    BEDLOAD::BedNear near[kMaxBedNear];
+    for (int i = 0; i < nlocal; i++) {
+      if (frozen(i)) continue;
+      const double margin = margin_fraction * radius[i] + 2.0 * dt * velocity(i).norm();
+      const int found = bed->bed_near(i, margin, near, kMaxBedNear);
+      for (int k = 0; k < found; k++) {
+        FrictionContact c;
+        c.a = i;
+        c.b = -1;
+        c.normal = near[k].normal;
+        c.lever_a = radius[i];
+        c.mu = law.mu;
+        FrictionInfo info;
+        // the grain's ID and the bed grain's index (a key no pair of atom IDs has)
+        info.key = (static_cast<std::uint64_t>(tag[i]) << 32) ^
+            (0xFFFFFFFFull - (static_cast<std::uint64_t>(near[k].key) & 0x7FFFFFFFull));
+        info.gap = near[k].gap;
+        info.e_n = law.e_n;
+        info.beta0 = law.beta0;
+        info.rest = rest_speed(i, i);
+        BEDLOAD::ContactBodies lever;
+        lever.lever_a = c.lever_a;
+        info.u0 = BEDLOAD::contact_velocity(c.normal, velocity(i), spin(i), Vec3::Zero(),
+                                            Vec3::Zero(), lever);
+        info.impacting = false;
+        fcontacts.push_back(c);
+        finfo.push_back(info);
+        solve_count[i] += 1.0;
+      }
+    }
+  }
+  comm_mode = COMM_COUNT;
+  BEDLOAD::forward_comm(comm, this);
+
+  // each grain's contacts in the order of the partners' IDs (the bed's first)
+  BEDLOAD::build_solve_adjacency(fcontacts, nlocal, fadj, [&](int body, int ci) {
+    const FrictionContact &c = fcontacts[ci];
+    if (c.b < 0)
+      return static_cast<double>(-1 - static_cast<double>(finfo[ci].key & 0xFFFFFFFFull));
+    return static_cast<double>(tag[c.a == body ? c.b : c.a]);
+  });
+}
+
+/* ----------------------------------------------------------------------
+   the targets of each contact from the velocities before the solve. A contact
+   that closes within the step and approaches fast enough to rebound (e_n times
+   its approach at least the rest speed, g' dt) is an impact: Walton's law,
+   u_n >= -e_n u_n0 and, where it sticks, u_t = -beta0 u_t0. Any other contact
+   rests: it may close its gap in the step but not overlap, u_n >= -gap / dt,
+   and sticks where the cone allows (u_t = 0). Without restitution every
+   contact rests.
+------------------------------------------------------------------------- */
+
+// the grains as the solve kernels see them: LAMMPS's v and omega, the inverse masses and
+// moments of inertia of this step, the contact counts
+BEDLOAD::SolveBodies PairBedloadRestitution::solve_bodies()
+{
+  BEDLOAD::SolveBodies s;
+  s.v = atom->v;
+  s.omega = atom->omega;
+  s.inv_mass = f_inv_mass.data();
+  s.inv_inertia = f_inv_inertia.data();
+  s.count = solve_count;
+  s.nlocal = atom->nlocal;
+  return s;
+}
+
+void PairBedloadRestitution::friction_targets(bool restitution)
+{
+  const double dt = update->dt;
+  BEDLOAD::SolveBodies s = solve_bodies();
+  for (size_t k = 0; k < fcontacts.size(); k++) {
+    FrictionContact &c = fcontacts[k];
+    FrictionInfo &info = finfo[k];
+    BEDLOAD::set_split_masses(c, s);
+    const double un = info.u0.dot(c.normal);
+    const bool closes = info.gap + dt * un <= 0.0;
+    info.impacting = restitution && un < 0.0 && closes && info.e_n * -un >= info.rest;
+    if (info.impacting) {
+      c.target_n = -info.e_n * un;
+      c.target_t = -info.beta0 * (info.u0 - un * c.normal);
+    } else {
+      c.target_n = -std::max(info.gap, 0.0) / dt;
+      c.target_t = Vec3::Zero();
+    }
+    c.impulse_n = 0.0;
+    c.impulse_t = Vec3::Zero();
+  }
+}
+
+/* ----------------------------------------------------------------------
+   warm start: a resting contact starts from its impulse of the last step
+   (its tangential part in the new tangent plane, within the cone), where no
+   atom can have changed rank since, so that the start does not depend on
+   the decomposition
+------------------------------------------------------------------------- */
+
+void PairBedloadRestitution::friction_warm_start()
+{
+  const bool warm_ok = neighbor->ago > 0 && friction_warm_step == update->ntimestep - 1;
+  if (warm_ok)
+    for (size_t k = 0; k < fcontacts.size(); k++) {
+      if (finfo[k].impacting) continue;
+      const auto found = friction_warm.find(finfo[k].key);
+      if (found == friction_warm.end()) continue;
+      FrictionContact &c = fcontacts[k];
+      const std::array<double, 4> &last = found->second;
+      Vec3 pt(last[1], last[2], last[3]);
+      pt -= pt.dot(c.normal) * c.normal;
+      const double limit = c.mu * last[0], size = pt.norm();
+      if (size > limit) pt *= size > 0.0 ? limit / size : 0.0;
+      c.impulse_n = last[0];
+      c.impulse_t = pt;
+    }
+  BEDLOAD::SolveBodies s = solve_bodies();
+  BEDLOAD::apply_accumulated(fcontacts, fadj, s);
+  comm_mode = COMM_VEL_OMEGA;
+  BEDLOAD::forward_comm(comm, this);
+}
+
+int PairBedloadRestitution::friction_solve(double tolerance, bool &converged)
+{
+  BEDLOAD::SolveBodies s = solve_bodies();
+  double residual = 0.0;
+  bool done = true;
+  const int sweeps = BEDLOAD::friction_sweeps(
+      fcontacts, fadj, s, max_iterations, tolerance,
+      [&] {
+        comm_mode = COMM_VEL_OMEGA;
+        BEDLOAD::forward_comm(comm, this);
+      },
+      [&](double local) {
+        double global = local;
+        MPI_Allreduce(&local, &global, 1, MPI_DOUBLE, MPI_MAX, world);
+        return global;
+      },
+      residual, done);
+  converged = converged && done;
+  return sweeps;
+}
+
+void PairBedloadRestitution::friction_keep_warm()
+{
+  friction_warm.clear();
+  for (size_t k = 0; k < fcontacts.size(); k++) {
+    const FrictionContact &c = fcontacts[k];
+    if (finfo[k].impacting || c.impulse_n <= 0.0) continue;
+    friction_warm[finfo[k].key] = {c.impulse_n, c.impulse_t[0], c.impulse_t[1], c.impulse_t[2]};
+  }
+  friction_warm_step = update->ntimestep;
+}
+
+// kinetic energy, translational (inertial mass) and rotational, of the mobile grains with
+// contacts, all ranks
+double PairBedloadRestitution::friction_energy()
+{
+  const BEDLOAD::SolveBodies s = solve_bodies();
+  double local = 0.0;
+  for (int i = 0; i < atom->nlocal; i++)
+    if (solve_count[i] > 0.0) local += BEDLOAD::body_kinetic_energy(s, i);
+  double total = local;
+  MPI_Allreduce(&local, &total, 1, MPI_DOUBLE, MPI_SUM, world);
+  return total;
+}
+
+void PairBedloadRestitution::friction_restore()
+{
+  double **v = atom->v;
+  double **omega = atom->omega;
+  for (int i = 0; i < atom->nlocal; i++)
+    for (int k = 0; k < 3; k++) {
+      v[i][k] = f_before[6 * i + k];
+      omega[i][k] = f_before[6 * i + 3 + k];
+    }
+  comm_mode = COMM_VEL_OMEGA;
+  BEDLOAD::forward_comm(comm, this);
+}
+
+/* ----------------------------------------------------------------------
+   post-stabilisation: where the post-contact velocities would leave a contact
+   overlapping by more than the tolerance at the end of the step (an unconverged
+   solve, or an overlap given at the start), the grains are moved apart in
+   position only, before fix bedload/drag moves them with those velocities, so no
+   energy enters (Jacobi, mass splitting, as the seed's projection). Returns the
+   passes; worst gets the largest end-of-step overlap left (fraction of the reach).
+------------------------------------------------------------------------- */
+
+int PairBedloadRestitution::friction_positions(double &worst)
+{
+  double **x = atom->x;
+  double **v = atom->v;
+  const int nlocal = atom->nlocal;
+  const double dt = update->dt;
+  const double allowed = overlap_tolerance;
+  const double pushed_to = kPushTarget * overlap_tolerance;
+  // a grain pair's overlap at the end of the step, moving with its velocities now
+  auto end_overlap = [&](const FrictionContact &c, double &reach) {
+    reach = atom->radius[c.a] + atom->radius[c.b];
+    Vec3 r = Vec3::Zero();
+    for (int d = 0; d < 3; d++) r[d] = x[c.a][d] + dt * v[c.a][d] - (x[c.b][d] + dt * v[c.b][d]);
+    return reach - r.norm();
+  };
+  // bed contacts: the gap at the start is measured from the grain's position then
+  std::vector<double> bed_start(fcontacts.size(), 0.0);
+  for (size_t k = 0; k < fcontacts.size(); k++)
+    if (fcontacts[k].b < 0) {
+      const double *xa = x[fcontacts[k].a];
+      bed_start[k] = Vec3(xa[0], xa[1], xa[2]).dot(fcontacts[k].normal);
+    }
+  auto overlap_of = [&](size_t k, double &reach) {
+    const FrictionContact &c = fcontacts[k];
+    if (c.b >= 0) return end_overlap(c, reach);
+    reach = atom->radius[c.a];
+    const double *xa = x[c.a], *va = v[c.a];
+    const double along =
+        Vec3(xa[0] + dt * va[0], xa[1] + dt * va[1], xa[2] + dt * va[2]).dot(c.normal);
+    return -(finfo[k].gap + along - bed_start[k]);
+  };
+  int passes = 0;
+  for (;;) {
+    double local_worst = 0.0;
+    for (size_t k = 0; k < fcontacts.size(); k++) {
+      FrictionContact &c = fcontacts[k];
+      double reach = 0.0;
+      const double overlap = overlap_of(k, reach);
+      local_worst = std::max(local_worst, overlap / reach);
+      c.step = Vec3::Zero();
+      if (overlap > allowed * reach)
+        c.step = (c.normal_mass * (overlap - pushed_to * reach)) * c.normal;
+    }
+    MPI_Allreduce(&local_worst, &worst, 1, MPI_DOUBLE, MPI_MAX, world);
+    if (worst <= allowed * (1.0 + 1e-9) || passes >= max_iterations) return passes;
+    // displacements: inverse mass times the pushes, in the adjacency's order
+    for (int i = 0; i < nlocal; i++) {
+      const int first = fadj.start[i], last = fadj.start[i + 1];
+      if (first == last || f_inv_mass[i] == 0.0) continue;
+      Vec3 sum = Vec3::Zero();
+      for (int e = first; e < last; e++) {
+        const int entry = fadj.entries[e];
+        const Vec3 &step = fcontacts[std::abs(entry) - 1].step;
+        if (entry > 0)
+          sum += step;
+        else
+          sum -= step;
+      }
+      for (int d = 0; d < 3; d++) x[i][d] += f_inv_mass[i] * sum[d];
+    }
+    comm_mode = COMM_POS;
+    BEDLOAD::forward_comm(comm, this);
+    passes++;
+  }
+}

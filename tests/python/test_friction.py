@@ -1,0 +1,248 @@
+"""Friction and rotation through real LAMMPS (issue 24): pair bedload/restitution with the
+walton law, the bed's contacts through fix bedload/wall's geometry query in the same solve,
+spins integrated by fix bedload/drag in Moreau-Jean's order. Each check against its closed
+form (doc/pair_bedload_restitution.rst, "Friction and rotation"), tolerances as data."""
+
+import math
+
+import numpy as np
+import pytest
+
+from bedload import runner
+from conftest import thermo_table
+
+G = 981.0                  # cm/s^2
+SIGMA = 2.65               # grain density (g/cm^3)
+RHO_DRY = 1e-9             # fluid density: the fluid's forces off (g' = g to 4e-10)
+D = 0.5                    # grain diameter (cm)
+G_EFF = G * (SIGMA - RHO_DRY) / SIGMA
+
+SLOPE_RTOL = 1e-6          # the velocity's slope against its closed form
+ROLL_RTOL = 1e-6           # the velocity at the turn to rolling
+CREEP_FRACTION = 1e-6      # displacement over 10^4 steps, as a fraction of d
+IMPACT_ATOL = 1e-12        # Walton's law for a binary impact (relative to the speeds)
+
+
+def run_script(tmp_path, text, nprocs=1, name="in.scene"):
+    path = tmp_path / name
+    path.write_text(text)
+    return runner.run("lmp_bedload", path, nprocs=nprocs, timeout=600)
+
+
+def header(dimension=3, boundary="p f p", box="0 10 0 10 -5 5", types=1):
+    return f"""units cgs
+dimension {dimension}
+boundary {boundary}
+atom_style sphere
+atom_modify map array
+comm_modify vel yes
+neigh_modify delay 0 every 1 check yes
+region box block {box}
+create_box {types} box
+"""
+
+
+def incline_scene(mu, theta_deg, v0=0.0, steps=1000, dt=1e-4):
+    theta = math.radians(theta_deg)
+    return header() + f"""create_atoms 1 single 5 {D / 2} 0
+set type 1 diameter {D}
+set type 1 density {SIGMA}
+set atom 1 vx {v0}
+pair_style bedload/restitution
+pair_coeff * * walton 0.5 {mu} 0.0
+fix drag all bedload/drag fluid {RHO_DRY} 0.01 drag off addedmass 0 weight {G} {math.sin(theta)!r} {-math.cos(theta)!r} 0
+fix bed all bedload/wall flat plane 0 contact walton 0.5 {mu} 0.0
+timestep {dt}
+variable vx equal vx[1]
+variable y equal y[1]
+compute om all property/atom omegaz
+compute omz all reduce sum c_om
+thermo_style custom step time v_vx c_omz v_y
+thermo_modify format float %.17g
+thermo 1
+run {steps}
+"""
+
+
+@pytest.mark.parametrize("mu, theta_deg", [(0.4, 15.0), (0.1, 15.0), (0.0, 15.0), (0.4, 50.0)])
+def test_incline_rolls_or_slides(tmp_path, mu, theta_deg):
+    """Rolling at (5/7) g sin(theta) while tan(theta) <= (7/2) mu, sliding at
+    g (sin - mu cos) above, g sin without friction and without spin; on the bed all along."""
+    out = run_script(tmp_path, incline_scene(mu, theta_deg)).stdout
+    names, rows = thermo_table(out)
+    t, vx, omz, y = (rows[:, names.index(c)] for c in ("Time", "v_vx", "c_omz", "v_y"))
+    slope = np.polyfit(t[1:], vx[1:], 1)[0]
+    theta = math.radians(theta_deg)
+    rolls = math.tan(theta) <= 3.5 * mu
+    expected = (5.0 / 7.0 * G_EFF * math.sin(theta) if rolls
+                else G_EFF * (math.sin(theta) - mu * math.cos(theta)))
+    assert slope == pytest.approx(expected, rel=SLOPE_RTOL)
+    np.testing.assert_allclose(y, D / 2, rtol=0, atol=1e-12)
+    if mu == 0.0:
+        assert np.all(omz == 0.0)
+    if rolls:    # no slip at the contact point: v = -omega_z r
+        np.testing.assert_allclose(vx[1:] + omz[1:] * D / 2, 0.0, atol=1e-9 * vx[-1])
+
+
+def test_slide_to_roll(tmp_path):
+    """A sphere launched sliding (v0, no spin) turns to rolling at (5/7) v0 at
+    t* = 2 v0 / (7 mu g), after 12 v0^2 / (49 mu g) (to one step)."""
+    mu, v0, dt = 0.3, 50.0, 1e-5
+    t_roll = 2 * v0 / (7 * mu * G_EFF)
+    steps = int(1.3 * t_roll / dt)
+    text = incline_scene(mu, 0.0, v0=v0, steps=steps, dt=dt).replace(
+        "thermo_style custom step time v_vx c_omz v_y",
+        "variable x equal x[1]\nthermo_style custom step time v_vx c_omz v_y v_x")
+    names, rows = thermo_table(run_script(tmp_path, text).stdout)
+    t, vx, omz, x = (rows[:, names.index(c)] for c in ("Time", "v_vx", "c_omz", "v_x"))
+    rolling = np.abs(vx + omz * D / 2) < 1e-9 * v0
+    first = int(np.argmax(rolling))
+    assert rolling[first] and np.all(rolling[first:])
+    assert vx[-1] == pytest.approx(5.0 / 7.0 * v0, rel=ROLL_RTOL)
+    assert t[first] == pytest.approx(t_roll, abs=dt)
+    assert x[first] - 5.0 == pytest.approx(12 * v0 ** 2 / (49 * mu * G_EFF), abs=dt * v0)
+
+
+def pocket_scene(mu, bed):
+    """A grain in the pocket of two bed grains (bed 'wall': fix bedload/wall's regular bed;
+    'frozen': a frozen row of the pair) and, on the frozen row, a grain on two grains in
+    pockets; tilted 10 degrees (the pocket's angle is 30)."""
+    theta = math.radians(10.0)
+    up = D * math.sqrt(3) / 2
+    if bed == "wall":
+        grains = [(2 * D + D / 2, up)]
+        bed_lines = f"fix bed all bedload/wall regular plane 0 diameter {D} origin 0 contact walton 0.5 {mu} 0.0"
+        pair_extra = ""
+        group = "all"
+    else:
+        grains = [(k * D, 0.0) for k in range(3)] + [(D / 2, up), (1.5 * D, up), (D, 2 * up)]
+        bed_lines = ""
+        pair_extra = " frozen row"
+        group = "mobile"
+    create = "\n".join(f"create_atoms 1 single {x!r} {y!r} 0" for x, y in grains)
+    groups = ("group row id 1 2 3\ngroup mobile subtract all row" if bed == "frozen" else "")
+    ids = range(4, 7) if bed == "frozen" else range(1, 2)
+    prints = " ".join(f"x{i}=$(x[{i}]:%.17g) y{i}=$(y[{i}]:%.17g)" for i in ids)
+    return header(dimension=2, box=f"0 {10 * D} -1 5 {-D / 2} {D / 2}") + f"""{create}
+set type 1 diameter {D}
+set type 1 density {SIGMA}
+{groups}
+pair_style bedload/restitution{pair_extra}
+pair_coeff * * walton 0.5 {mu} 0.0
+fix drag {group} bedload/drag fluid {RHO_DRY} 0.01 drag off addedmass 0 weight {G} {math.sin(theta)!r} {-math.cos(theta)!r} 0
+{bed_lines}
+fix 2d all enforce2d
+timestep 1e-4
+print "START {prints}"
+run 10000
+print "END {prints}"
+"""
+
+
+def positions(out, label):
+    line = next(line for line in out.splitlines() if line.startswith(label + " "))
+    return {k: float(v) for k, v in (w.split("=") for w in line.split()[1:])}
+
+
+@pytest.mark.parametrize("bed", ["wall", "frozen"])
+@pytest.mark.parametrize("mu", [0.0, 0.4])
+def test_no_creep_in_pockets(tmp_path, mu, bed):
+    out = run_script(tmp_path, pocket_scene(mu, bed)).stdout
+    start, end = positions(out, "START"), positions(out, "END")
+    moved = max(abs(end[k] - start[k]) for k in start)
+    assert moved < CREEP_FRACTION * D, (moved, start, end)
+
+
+def walton_closed_form(va, wa, vb, wb, n, ma, mb, ra, rb, e_n, mu, beta0):
+    """Walton's law for spheres a, b (n from b to a): new v and omega of both."""
+    ia, ib = 0.4 * ma * ra ** 2, 0.4 * mb * rb ** 2
+    u = va - vb - np.cross(ra * wa + rb * wb, n)
+    un = u @ n
+    ut = u - un * n
+    A = 1 / ma + 1 / mb
+    B = A + ra ** 2 / ia + rb ** 2 / ib
+    psi1 = np.linalg.norm(ut) / -un
+    beta = min(beta0, -1 + mu * (1 + e_n) * (B / A) / psi1)
+    p = -(1 + e_n) * un / A * n - (1 + beta) / B * ut
+    return (va + p / ma, wa - ra / ia * np.cross(n, p), vb - p / mb, wb - rb / ib * np.cross(n, p))
+
+
+@pytest.mark.parametrize("mu", [0.05, 0.4])
+def test_binary_impact_is_walton(tmp_path, mu):
+    """Two unequal spinning grains colliding obliquely in 3d, no weight: the solve of an
+    isolated contact is Walton's law, momentum and energy as it gives them."""
+    e_n, beta0 = 0.6, 0.35
+    xa, xb = np.array([5.0, 5.0, 0.0]), np.array([5.0 + 0.4, 5.0 - 0.3, 0.1])
+    da, db = 0.5, 0.4
+    va, vb = np.array([1.0, -2.0, 0.5]), np.array([-0.5, 1.5, 0.0])
+    wa, wb = np.array([3.0, -1.0, 2.0]), np.array([0.0, 4.0, -2.0])
+    # start just touching along the line of centres (plus a step's worth of approach)
+    direction = (xb - xa) / np.linalg.norm(xb - xa)
+    xb = xa + direction * ((da + db) / 2 + 1e-6)
+    text = header(boundary="p p p") + f"""create_atoms 1 single {xa[0]!r} {xa[1]!r} {xa[2]!r}
+create_atoms 1 single {xb[0]!r} {xb[1]!r} {xb[2]!r}
+set atom 1 diameter {da} density {SIGMA} vx {va[0]} vy {va[1]} vz {va[2]} omega {wa[0]} {wa[1]} {wa[2]}
+set atom 2 diameter {db} density 1.7 vx {vb[0]} vy {vb[1]} vz {vb[2]} omega {wb[0]} {wb[1]} {wb[2]}
+pair_style bedload/restitution
+pair_coeff * * walton {e_n} {mu} {beta0}
+fix drag all bedload/drag fluid {RHO_DRY} 0.01 drag off addedmass 0
+timestep 1e-4
+run 1
+print "A $(vx[1]:%.17g) $(vy[1]:%.17g) $(vz[1]:%.17g) B $(vx[2]:%.17g) $(vy[2]:%.17g) $(vz[2]:%.17g)"
+write_dump all custom final.dump id omegax omegay omegaz modify format float %.17g
+"""
+    out = run_script(tmp_path, text).stdout
+    words = next(line for line in out.splitlines() if line.startswith("A ")).split()
+    va2, vb2 = np.array(words[1:4], float), np.array(words[5:8], float)
+    rows = np.loadtxt(tmp_path / "final.dump", skiprows=9)
+    rows = rows[np.argsort(rows[:, 0])]
+    wa2, wb2 = rows[0, 1:4], rows[1, 1:4]
+    ma = SIGMA * math.pi / 6 * da ** 3
+    mb = 1.7 * math.pi / 6 * db ** 3
+    n = (xa - xb) / np.linalg.norm(xa - xb)
+    expected = walton_closed_form(va, wa, vb, wb, n, ma, mb, da / 2, db / 2, e_n, mu, beta0)
+    scale = np.linalg.norm(va) + np.linalg.norm(vb) + np.linalg.norm(wa) + np.linalg.norm(wb)
+    for got, want in zip((va2, wa2, vb2, wb2), expected):
+        np.testing.assert_allclose(got, want, rtol=0, atol=IMPACT_ATOL * scale)
+    np.testing.assert_allclose(ma * va2 + mb * vb2, ma * va + mb * vb, rtol=0,
+                               atol=IMPACT_ATOL * scale * ma)
+
+
+def pour_scene(steps):
+    """Grains poured from a narrow lattice onto a frozen rough bottom in a closed box (no
+    periodic boundaries: shrink-wrapped, so grains that roll off the bottom stay in it), mu =
+    0.4, in still water. Every grain is created by itself, so
+    that atom IDs do not depend on the rank count."""
+    bottom = [(0.25 + 0.5 * i, 0.25 + 0.02 * ((7 * i + 3 * k) % 5), 0.25 + 0.5 * k)
+              for i in range(16) for k in range(16)]
+    source = [(3.0 + 0.55 * i, 3.0 + 0.55 * j, 3.0 + 0.55 * k)
+              for j in range(15) for i in range(4) for k in range(4)]
+    create = "\n".join(f"create_atoms {kind} single {x!r} {y!r} {z!r}"
+                        for kind, grains in ((2, bottom), (1, source)) for x, y, z in grains)
+    return header(boundary="m m m", box="0 8 0 12 0 8", types=2) + f"""{create}
+set type 1 diameter {D}
+set type 2 diameter {D}
+set type * density {SIGMA}
+group bottom type 2
+group grains type 1
+pair_style bedload/restitution frozen bottom
+pair_coeff * * walton 0.5 0.4 0.0
+fix drag grains bedload/drag fluid 1.0 0.01 drag linear 0.4 24 addedmass 0.5 weight {G} 0 -1 0
+timestep 5e-4
+run {steps}
+write_dump grains custom final.dump id x y z vx vy vz omegax omegay omegaz modify sort id format float %.17g
+"""
+
+
+@pytest.mark.parametrize("nprocs", [2, 4])
+def test_pour_same_on_any_rank_count(tmp_path, nprocs):
+    """The same pour gives bitwise the same state on 1 and on several ranks."""
+    text = pour_scene(400)
+    one = tmp_path / "one"
+    many = tmp_path / "many"
+    one.mkdir()
+    many.mkdir()
+    run_script(one, text)
+    run_script(many, text, nprocs=nprocs)
+    assert (one / "final.dump").read_text().split("ITEM: ATOMS")[1] == \
+        (many / "final.dump").read_text().split("ITEM: ATOMS")[1]
