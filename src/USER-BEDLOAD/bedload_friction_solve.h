@@ -32,6 +32,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
+#include <limits>
 #include <vector>
 
 namespace BEDLOAD {
@@ -193,17 +194,36 @@ inline void apply_accumulated(std::vector<FrictionContact> &contacts, const Solv
   apply_solve_steps(contacts, adj, s);
 }
 
+// Where the accelerated sweeps keep the last iterate: each contact's impulse, each body's
+// v and omega (local and ghosts, 6 per body), so that no sweep allocates.
+struct SweepMemory {
+  std::vector<double> impulses;    // 4 per contact: P_n, P_t
+  std::vector<double> bodies;      // 6 per body
+};
+
 // Projected Jacobi sweeps until no contact's update changes its velocity by more than
 // `tolerance` (velocity) or `max_sweeps`; exchange() brings ghosts' v and omega up to date,
-// reduce_max(x) returns the largest x over all ranks. Returns the sweeps run; `residual` gets
-// the last sweep's largest change, converged false when the cap came first.
+// reduce_max(x) returns the largest x over all ranks. Accelerated (Nesterov's momentum with
+// adaptive restart, as APGD does): each sweep starts from the last projected iterate pushed
+// on by beta_k times the last change, impulses and the velocities they make alike (they
+// are linear in the impulses, so every body, ghosts too, extrapolates its own v and omega
+// the same way on every rank); a sweep whose residual grows restarts the momentum. The
+// iterate returned is a projected one (every impulse in its cone). `nbodies` counts local
+// and ghost bodies. Returns the sweeps run; `residual` gets the last sweep's largest change,
+// converged false when the cap came first.
 template <class Exchange, class ReduceMax>
 int friction_sweeps(std::vector<FrictionContact> &contacts, const SolveAdjacency &adj,
-                    SolveBodies &s, int max_sweeps, double tolerance, Exchange exchange,
-                    ReduceMax reduce_max, double &residual, bool &converged)
+                    SolveBodies &s, int nbodies, int max_sweeps, double tolerance,
+                    SweepMemory &memory, Exchange exchange, ReduceMax reduce_max, double &residual,
+                    bool &converged)
 {
   converged = true;
+  const size_t nc = contacts.size();
+  memory.impulses.resize(4 * nc);
+  memory.bodies.resize(6 * static_cast<size_t>(nbodies));
+  double t = 1.0, last_residual = std::numeric_limits<double>::infinity();
   for (int sweep = 1; sweep <= max_sweeps; sweep++) {
+    // x_k: the projected iterate the momentum starts from (contacts hold y_k until now)
     double worst = 0.0;
     for (FrictionContact &c : contacts)
       worst = std::max(worst, friction_update(c, solve_contact_velocity(c, s)));
@@ -211,6 +231,41 @@ int friction_sweeps(std::vector<FrictionContact> &contacts, const SolveAdjacency
     apply_solve_steps(contacts, adj, s);
     exchange();
     if (residual <= tolerance) return sweep;
+    if (sweep == max_sweeps) break;    // the last iterate stays the projected one
+    // momentum: beta from Nesterov's sequence, none after a sweep whose residual grew
+    double beta = 0.0;
+    if (residual < last_residual && sweep > 1) {
+      const double t_next = 0.5 * (1.0 + std::sqrt(1.0 + 4.0 * t * t));
+      beta = (t - 1.0) / t_next;
+      t = t_next;
+    } else {
+      t = 1.0;
+    }
+    last_residual = residual;
+    for (size_t k = 0; k < nc; k++) {
+      FrictionContact &c = contacts[k];
+      double *last = &memory.impulses[4 * k];
+      const Vec3 pt_last(last[1], last[2], last[3]);
+      const double pn = c.impulse_n, pn_last = sweep > 1 ? last[0] : pn;
+      const Vec3 pt = c.impulse_t, pt_prev = sweep > 1 ? pt_last : pt;
+      last[0] = pn;
+      last[1] = pt[0];
+      last[2] = pt[1];
+      last[3] = pt[2];
+      c.impulse_n = pn + beta * (pn - pn_last);
+      c.impulse_t = pt + beta * (pt - pt_prev);
+    }
+    for (int i = 0; i < nbodies; i++) {
+      double *last = &memory.bodies[6 * static_cast<size_t>(i)];
+      for (int d = 0; d < 3; d++) {
+        const double v = s.v[i][d], w = s.omega[i][d];
+        const double v_last = sweep > 1 ? last[d] : v, w_last = sweep > 1 ? last[3 + d] : w;
+        last[d] = v;
+        last[3 + d] = w;
+        s.v[i][d] = v + beta * (v - v_last);
+        s.omega[i][d] = w + beta * (w - w_last);
+      }
+    }
   }
   converged = false;
   return max_sweeps;

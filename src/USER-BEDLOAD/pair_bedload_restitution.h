@@ -181,6 +181,7 @@ class PairBedloadRestitution : public Pair {
   };
   std::vector<FrictionInfo> finfo;
   BEDLOAD::SolveAdjacency fadj;
+  BEDLOAD::SweepMemory sweep_memory;
   std::vector<double> f_inv_mass, f_inv_inertia;
   std::vector<double> f_before;    // local grains: v and omega before the solve (6 each)
   std::unordered_map<std::uint64_t, std::array<double, 4>> friction_warm;

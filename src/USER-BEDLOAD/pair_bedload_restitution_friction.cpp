@@ -31,12 +31,13 @@ using BEDLOAD::FrictionContact;
 using BEDLOAD::Vec3;
 
 namespace {
-// pairs closer than this fraction of r_i + r_j (or closing within two steps) are contacts
+// pairs closer than this fraction of r_i + r_j (or than twice their relative speed closes in
+// a step) are contacts
 constexpr double kNearFraction = 0.01;
 // the solve stops when no sweep changes a contact velocity by more than this fraction of
 // the step's velocity scale (the largest approach, or g' dt): at rest the warm start meets
 // it at once, and a resting grain moves by far less than 1e-6 d in 10^4 steps
-constexpr double kFrictionTolerance = 1e-6;
+constexpr double kFrictionTolerance = 1e-4;
 constexpr double kEnergyRoundOff = 1e-12;
 constexpr int kMaxBedNear = 4;
 // post-stabilisation pushes overlaps above the tolerance back to this fraction of it
@@ -215,9 +216,11 @@ void PairBedloadRestitution::friction_contacts(double margin_fraction)
       const double distance = r.norm();
       const double reach = radius[a] + radius[b];
       const Vec3 n = distance > 0.0 ? Vec3(r / distance) : Vec3(0.0, 1.0, 0.0);
-      const double approach = std::max(0.0, -(velocity(a) - velocity(b)).dot(n));
+      // the other contacts' impulses can turn the pair's relative motion into an approach
+      // in any direction: twice its relative speed over the step bounds what the gap loses
+      const double reach_in_step = 2.0 * dt * (velocity(a) - velocity(b)).norm();
       const double gap = distance - reach;
-      if (gap >= margin_fraction * reach + 2.0 * dt * approach) continue;
+      if (gap >= margin_fraction * reach + reach_in_step) continue;
       FrictionContact c;
       c.a = a;
       c.b = b;
@@ -372,7 +375,7 @@ int PairBedloadRestitution::friction_solve(double tolerance, bool &converged)
   double residual = 0.0;
   bool done = true;
   const int sweeps = BEDLOAD::friction_sweeps(
-      fcontacts, fadj, s, max_iterations, tolerance,
+      fcontacts, fadj, s, atom->nlocal + atom->nghost, max_iterations, tolerance, sweep_memory,
       [&] {
         comm_mode = COMM_VEL_OMEGA;
         BEDLOAD::forward_comm(comm, this);

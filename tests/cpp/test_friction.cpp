@@ -221,8 +221,9 @@ int solve(World &world, std::vector<FrictionContact> &contacts, double tolerance
   BEDLOAD::apply_accumulated(contacts, adj, s);
   double residual = 0.0;
   bool converged = false;
+  BEDLOAD::SweepMemory memory;
   const int sweeps = BEDLOAD::friction_sweeps(
-      contacts, adj, s, cap, tolerance,
+      contacts, adj, s, s.nlocal, cap, tolerance, memory,
       [] {
       },
       [](double r) {
