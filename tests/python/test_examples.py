@@ -38,6 +38,7 @@ EXAMPLES = {
     # the landing until the first layers have landed, a thermo row every 5 steps (the free
     # fall and the energy of test_example_physics.py)
     "landing3d": ("contacts", "in.landing3d", {"t_end": 0.15, "thermo_every": 5}),
+    "friction": ("friction", "in.friction", {}),
 }
 RTOL = 1e-6
 MONTHS = "Jan Feb Mar Apr May Jun Jul Aug Sep Oct Nov Dec".split()

@@ -4,12 +4,13 @@ spins integrated by fix bedload/drag in Moreau-Jean's order. Each check against 
 form (doc/pair_bedload_restitution.rst, "Friction and rotation"), tolerances as data."""
 
 import math
+import re
 
 import numpy as np
 import pytest
 
 from bedload import runner
-from conftest import thermo_table
+from conftest import example_copy, thermo_table
 
 G = 981.0                  # cm/s^2
 SIGMA = 2.65               # grain density (g/cm^3)
@@ -246,3 +247,14 @@ def test_pour_same_on_any_rank_count(tmp_path, nprocs):
     run_script(many, text, nprocs=nprocs)
     assert (one / "final.dump").read_text().split("ITEM: ATOMS")[1] == \
         (many / "final.dump").read_text().split("ITEM: ATOMS")[1]
+
+
+def test_friction_example(tmp_path):
+    """examples/friction/in.friction: grain 1 rolls at (5/7) g' sin(theta), grain 2 ends
+    rolling without slip."""
+    path = example_copy(tmp_path, "friction", "in.friction")
+    out = runner.run("lmp_bedload", path).stdout
+    lines = [line for line in out.splitlines() if line.startswith("BEDLOAD ")]
+    measured, expected = (float(v) for v in re.findall(r"= ([-\d.]+)", lines[0]))
+    assert measured == pytest.approx(expected, rel=SLOPE_RTOL)
+    assert float(re.search(r"at the end (\S+) cm/s", lines[1]).group(1)) == 0.0

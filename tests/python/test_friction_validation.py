@@ -1,0 +1,184 @@
+"""Frictional grains in numbers (issue 24), the long runs, marked validation
+(`./bedload.sh validate`): a heap of 5004 grains poured onto a fixed rough bottom stands at
+its angle of repose with mu = 0.4 and spreads flat with mu = 0; a 10-layer bed of 4600
+grains on a fixed rough bottom stays at rest. Several minutes each on 2 ranks."""
+
+import math
+
+import numpy as np
+import pytest
+
+from bedload import runner
+from bedload.readers import DumpFile
+
+pytestmark = pytest.mark.validation
+
+D = 0.5
+REPOSE_DEGREES = (20.0, 26.0)    # spheres with mu = 0.4, no rolling resistance (20-24 measured)
+FLAT_DEGREES = 8.0               # the mu = 0 heap spreads: its flanks stay below this
+KE_FRACTION = 1e-8               # kinetic energy at the end over its peak
+CREEP_FRACTION = 1e-6            # largest displacement over the last steps, fraction of d
+OVERLAP = 0.01                   # pair bedload/restitution's tolerance (fraction of r_i + r_j)
+
+HEAP = """# {count} grains poured from a narrow column onto a fixed rough bottom in still water
+units cgs
+dimension 3
+boundary p f p
+atom_style sphere
+atom_modify map array
+comm_modify vel yes
+neigh_modify delay 0 every 1 check yes
+neighbor 0.25 bin
+region box block 0 30 -1 90 0 30
+create_box 2 box
+# bottom: 60 x 60 frozen grains on a square grid of spacing d, heights uniform in +-d/4
+lattice sc 0.5 origin 0.5 0.5 0.5
+region bottom block 0 30 0 0.5 0 30 units box
+create_atoms 2 region bottom
+group bottom type 2
+variable yb atom 0.25+0.25*0.5*(random(0,1,7)-0.5)
+set group bottom diameter 0.5 density 2.65
+set group bottom y v_yb
+# the source: a column of 6 x 6 grains 1.1 d apart, 139 layers, above the middle
+lattice sc 0.55 origin 0.5 0.5 0.5
+region column block 13.35 16.65 2.0 78.5 13.35 16.65 units box
+create_atoms 1 region column
+group grains type 1
+set group grains diameter 0.5 density 2.65
+pair_style bedload/restitution frozen bottom
+pair_coeff * * walton 0.5 {mu} 0.0
+fix drag grains bedload/drag fluid 1.0 0.01 drag linear 0.4 24 addedmass 0.5 weight 981 0 -1 0
+compute p all pair bedload/restitution
+compute ke grains ke
+thermo_style custom step time atoms c_p[6] c_p[7] c_p[11] c_p[12] c_p[9] c_ke
+thermo_modify format float %.10g
+thermo 250
+timestep 1e-3
+run {pour}
+write_dump grains custom before.dump id x y z modify sort id format float %.17g
+run {rest}
+write_dump grains custom heap.dump id x y z vx vy vz modify sort id format float %.17g
+"""
+
+
+def thermo(out):
+    rows, names = [], None
+    for line in out.splitlines():
+        words = line.split()
+        if words[:2] == ["Step", "Time"]:
+            names = words
+            continue
+        if names and len(words) == len(names):
+            try:
+                rows.append([float(w) for w in words])
+            except ValueError:
+                pass
+    return names, np.array(rows)
+
+
+def repose_angle(x, y, z, centre=15.0, bottom=0.25):
+    """The heap's flank angle (degrees): the upper envelope of the grains' heights against
+    their distance from the axis, in bins of d, fitted by a line between a quarter and
+    three quarters of the heap's radius."""
+    r = np.hypot(x - centre, z - centre)
+    radius = np.quantile(r, 0.99)
+    edges = np.arange(0.0, radius + D, D)
+    top = []
+    for lo, hi in zip(edges[:-1], edges[1:]):
+        inside = (r >= lo) & (r < hi)
+        if inside.sum() >= 3:
+            top.append((0.5 * (lo + hi), y[inside].max() - bottom))
+    top = np.array(top)
+    flank = (top[:, 0] > 0.25 * radius) & (top[:, 0] < 0.75 * radius)
+    slope = np.polyfit(top[flank, 0], top[flank, 1], 1)[0]
+    return math.degrees(math.atan(-slope)), radius
+
+
+def run_heap(tmp_path, mu, pour=4000, rest=1000):
+    path = tmp_path / "in.heap"
+    path.write_text(HEAP.format(count=5004, mu=mu, pour=pour, rest=rest))
+    return runner.run("lmp_bedload", path, nprocs=2, timeout=3600).stdout
+
+
+@pytest.mark.parametrize("mu", [0.4, 0.0])
+def test_heap(tmp_path, mu):
+    out = run_heap(tmp_path, mu)
+    names, rows = thermo(out)
+    ke = rows[:, names.index("c_ke")]
+    final = DumpFile(tmp_path / "heap.dump")[-1]
+    before = DumpFile(tmp_path / "before.dump")[-1]
+    x, y, z = (final[c] for c in ("x", "y", "z"))
+    angle, radius = repose_angle(x, y, z)
+    print(f"mu {mu}: angle {angle:.2f} deg, radius {radius / D:.1f} d, KE end/peak "
+          f"{ke[-1] / ke.max():.3g}, worst overlap {rows[:, names.index('c_p[9]')].max():.4f}")
+    if mu > 0.0:
+        assert REPOSE_DEGREES[0] <= angle <= REPOSE_DEGREES[1]
+        assert ke[-1] < KE_FRACTION * ke.max()
+        moved = np.max(np.abs(np.column_stack([x, y, z]) - np.column_stack(
+            [before[c] for c in ("x", "y", "z")])))
+        assert moved < CREEP_FRACTION * D
+    else:
+        assert angle < FLAT_DEGREES
+    assert rows[:, names.index("c_p[9]")].max() <= OVERLAP * (1 + 1e-9)
+
+
+BED = """# a 10-layer bed on a fixed rough bottom, the 20 d x 20 d periodic cell of Maurin et al.
+# 2016's 3d case: 20 x 20 bottom grains on a square grid of spacing d, centres uniform
+# within +-d/2 of the reference; the mobile grains settle from a lattice, then rest
+units cgs
+dimension 3
+boundary p f p
+atom_style sphere
+atom_modify map array
+comm_modify vel yes
+neigh_modify delay 0 every 1 check yes
+neighbor 0.25 bin
+region box block 0 10 -1 12 0 10
+create_box 2 box
+lattice sc 0.5 origin 0.5 0.5 0.5
+region bottom block 0 10 0 0.5 0 10 units box
+create_atoms 2 region bottom
+group bottom type 2
+variable yb atom 0.25+0.5*(random(0,1,11)-0.5)
+set group bottom diameter 0.5 density 2.65
+set group bottom y v_yb
+lattice sc 0.525 origin 0.5 0.5 0.5
+region layers block 0 10 1.0 7.9 0 10 units box
+create_atoms 1 region layers
+group grains type 1
+set group grains diameter 0.5 density 2.65
+pair_style bedload/restitution frozen bottom
+pair_coeff * * walton 0.5 0.4 0.0
+fix drag grains bedload/drag fluid 1.0 0.01 drag linear 0.4 24 addedmass 0.5 weight 981 0 -1 0
+compute p all pair bedload/restitution
+compute ke grains ke
+thermo_style custom step time atoms c_p[6] c_p[7] c_p[11] c_p[12] c_p[9] c_ke
+thermo_modify format float %.10g
+thermo 500
+timestep 1e-3
+run {settle}
+write_dump grains custom before.dump id x y z modify sort id format float %.17g
+run {rest}
+write_dump grains custom bed.dump id x y z vx vy vz modify sort id format float %.17g
+"""
+
+
+def test_ten_layer_bed_rests(tmp_path):
+    """At rest for 10 s: no creep, kinetic energy down to round-off of its peak, no step
+    over the overlap tolerance."""
+    path = tmp_path / "in.bed"
+    path.write_text(BED.format(settle=3000, rest=10000))
+    out = runner.run("lmp_bedload", path, nprocs=2, timeout=3600).stdout
+    names, rows = thermo(out)
+    final = DumpFile(tmp_path / "bed.dump")[-1]
+    before = DumpFile(tmp_path / "before.dump")[-1]
+    assert len(final["x"]) >= 4600
+    moved = np.max(np.abs(np.column_stack([final[c] for c in ("x", "y", "z")]) -
+                          np.column_stack([before[c] for c in ("x", "y", "z")])))
+    ke = rows[:, names.index("c_ke")]
+    sweeps = rows[:, names.index("c_p[7]")]
+    print(f"bed: {len(final['x'])} grains, moved {moved / D:.3g} d in 10 s, KE end/peak "
+          f"{ke[-1] / ke.max():.3g}, sweeps at rest {sweeps[-5:]}")
+    assert moved < CREEP_FRACTION * D
+    assert ke[-1] < KE_FRACTION * ke.max()
+    assert rows[:, names.index("c_p[9]")].max() <= OVERLAP * (1 + 1e-9)
