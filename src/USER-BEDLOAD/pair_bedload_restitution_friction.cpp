@@ -37,7 +37,7 @@ constexpr double kNearFraction = 0.01;
 // the solve stops when no sweep changes a contact velocity by more than this fraction of
 // the step's velocity scale (the largest approach, or g' dt): at rest the warm start meets
 // it at once, and a resting grain moves by far less than 1e-6 d in 10^4 steps
-constexpr double kFrictionTolerance = 1e-4;
+constexpr double kFrictionTolerance = 1e-6;
 constexpr double kEnergyRoundOff = 1e-12;
 constexpr int kMaxBedNear = 4;
 // post-stabilisation pushes overlaps above the tolerance back to this fraction of it

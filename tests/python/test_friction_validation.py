@@ -29,6 +29,7 @@ atom_modify map array
 comm_modify vel yes
 neigh_modify delay 0 every 1 check yes
 neighbor 0.25 bin
+processors * 1 *
 region box block 0 30 -1 90 0 30
 create_box 2 box
 # bottom: 60 x 60 frozen grains on a square grid of spacing d, heights uniform in +-d/4
@@ -52,12 +53,12 @@ compute p all pair bedload/restitution
 compute ke grains ke
 thermo_style custom step time atoms c_p[6] c_p[7] c_p[11] c_p[12] c_p[9] c_ke
 thermo_modify format float %.10g
-thermo 250
+thermo 50
 timestep 1e-3
-run {pour}
-write_dump grains custom before.dump id x y z modify sort id format float %.17g
-run {rest}
-write_dump grains custom heap.dump id x y z vx vy vz modify sort id format float %.17g
+# one run (a new run starts the solve cold): positions every 1000 steps
+dump at grains custom 1000 heap.*.dump id x y z
+dump_modify at sort id format float %.17g
+run {steps}
 """
 
 
@@ -78,35 +79,42 @@ def thermo(out):
 
 def repose_angle(x, y, z, centre=15.0, bottom=0.25):
     """The heap's flank angle (degrees): the upper envelope of the grains' heights against
-    their distance from the axis, in bins of d, fitted by a line between a quarter and
-    three quarters of the heap's radius."""
+    their distance from the axis, in bins of d, fitted by a line where it is between 20%
+    and 80% of the heap's height (the rounded top, where the column lands, and the toe
+    left out); and the heap's radius (99% of the grains within)."""
     r = np.hypot(x - centre, z - centre)
     radius = np.quantile(r, 0.99)
-    edges = np.arange(0.0, radius + D, D)
+    edges = np.arange(0.0, r.max() + D, D)
     top = []
     for lo, hi in zip(edges[:-1], edges[1:]):
         inside = (r >= lo) & (r < hi)
         if inside.sum() >= 3:
             top.append((0.5 * (lo + hi), y[inside].max() - bottom))
     top = np.array(top)
-    flank = (top[:, 0] > 0.25 * radius) & (top[:, 0] < 0.75 * radius)
+    height = top[:, 1].max()
+    flank = (top[:, 1] > 0.2 * height) & (top[:, 1] < 0.8 * height)
     slope = np.polyfit(top[flank, 0], top[flank, 1], 1)[0]
     return math.degrees(math.atan(-slope)), radius
 
 
-def run_heap(tmp_path, mu, pour=4000, rest=1000):
+def run_heap(tmp_path, mu, steps=5000):
     path = tmp_path / "in.heap"
-    path.write_text(HEAP.format(count=5004, mu=mu, pour=pour, rest=rest))
+    path.write_text(HEAP.format(count=5004, mu=mu, steps=steps))
     return runner.run("lmp_bedload", path, nprocs=2, timeout=3600).stdout
 
 
-@pytest.mark.parametrize("mu", [0.4, 0.0])
-def test_heap(tmp_path, mu):
-    out = run_heap(tmp_path, mu)
+def positions(frame):
+    return np.column_stack([frame[c] for c in ("x", "y", "z")])
+
+
+@pytest.mark.parametrize("mu, steps", [(0.4, 5000), (0.0, 3000)])
+def test_heap(tmp_path, mu, steps):
+    """mu = 0.4: the heap stands at its angle of repose and rests; mu = 0: it spreads."""
+    out = run_heap(tmp_path, mu, steps)
     names, rows = thermo(out)
     ke = rows[:, names.index("c_ke")]
-    final = DumpFile(tmp_path / "heap.dump")[-1]
-    before = DumpFile(tmp_path / "before.dump")[-1]
+    final = DumpFile(tmp_path / f"heap.{steps}.dump")[-1]
+    before = DumpFile(tmp_path / f"heap.{steps - 1000}.dump")[-1]    # the last second
     x, y, z = (final[c] for c in ("x", "y", "z"))
     angle, radius = repose_angle(x, y, z)
     print(f"mu {mu}: angle {angle:.2f} deg, radius {radius / D:.1f} d, KE end/peak "
@@ -114,8 +122,8 @@ def test_heap(tmp_path, mu):
     if mu > 0.0:
         assert REPOSE_DEGREES[0] <= angle <= REPOSE_DEGREES[1]
         assert ke[-1] < KE_FRACTION * ke.max()
-        moved = np.max(np.abs(np.column_stack([x, y, z]) - np.column_stack(
-            [before[c] for c in ("x", "y", "z")])))
+        moved = np.max(np.abs(positions(final) - positions(before)))
+        print(f"moved in the last second: {moved / D:.3g} d")
         assert moved < CREEP_FRACTION * D
     else:
         assert angle < FLAT_DEGREES
@@ -133,6 +141,7 @@ atom_modify map array
 comm_modify vel yes
 neigh_modify delay 0 every 1 check yes
 neighbor 0.25 bin
+processors * 1 *
 region box block 0 10 -1 12 0 10
 create_box 2 box
 lattice sc 0.5 origin 0.5 0.5 0.5
@@ -154,12 +163,12 @@ compute p all pair bedload/restitution
 compute ke grains ke
 thermo_style custom step time atoms c_p[6] c_p[7] c_p[11] c_p[12] c_p[9] c_ke
 thermo_modify format float %.10g
-thermo 500
+thermo 50
 timestep 1e-3
-run {settle}
-write_dump grains custom before.dump id x y z modify sort id format float %.17g
-run {rest}
-write_dump grains custom bed.dump id x y z vx vy vz modify sort id format float %.17g
+# one run (a new run starts the solve cold): positions every 1000 steps
+dump at grains custom 1000 bed.*.dump id x y z
+dump_modify at sort id format float %.17g
+run {steps}
 """
 
 
@@ -167,14 +176,14 @@ def test_ten_layer_bed_rests(tmp_path):
     """At rest for 10 s: no creep, kinetic energy down to round-off of its peak, no step
     over the overlap tolerance."""
     path = tmp_path / "in.bed"
-    path.write_text(BED.format(settle=3000, rest=10000))
+    settle, rest = 5000, 10000
+    path.write_text(BED.format(steps=settle + rest))
     out = runner.run("lmp_bedload", path, nprocs=2, timeout=3600).stdout
     names, rows = thermo(out)
-    final = DumpFile(tmp_path / "bed.dump")[-1]
-    before = DumpFile(tmp_path / "before.dump")[-1]
+    final = DumpFile(tmp_path / f"bed.{settle + rest}.dump")[-1]
+    before = DumpFile(tmp_path / f"bed.{settle}.dump")[-1]
     assert len(final["x"]) >= 4600
-    moved = np.max(np.abs(np.column_stack([final[c] for c in ("x", "y", "z")]) -
-                          np.column_stack([before[c] for c in ("x", "y", "z")])))
+    moved = np.max(np.abs(positions(final) - positions(before)))
     ke = rows[:, names.index("c_ke")]
     sweeps = rows[:, names.index("c_p[7]")]
     print(f"bed: {len(final['x'])} grains, moved {moved / D:.3g} d in 10 s, KE end/peak "
