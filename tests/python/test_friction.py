@@ -258,3 +258,30 @@ def test_friction_example(tmp_path):
     measured, expected = (float(v) for v in re.findall(r"= ([-\d.]+)", lines[0]))
     assert measured == pytest.approx(expected, rel=SLOPE_RTOL)
     assert float(re.search(r"at the end (\S+) cm/s", lines[1]).group(1)) == 0.0
+
+
+def test_restart_keeps_the_walton_law(tmp_path):
+    """A restart file carries each type pair's law and coefficients: after read_restart
+    (pair_coeff not given again) the grain still rolls at (5/7) g' sin(theta)."""
+    first = incline_scene(0.4, 15.0, steps=100).replace(
+        "run 100", "run 100\nwrite_restart incline.restart")
+    run_script(tmp_path, first, name="in.first")
+    theta = math.radians(15.0)
+    second = f"""read_restart incline.restart
+comm_modify vel yes
+neigh_modify delay 0 every 1 check yes
+pair_style bedload/restitution
+fix drag all bedload/drag fluid {RHO_DRY} 0.01 drag off addedmass 0 weight {G} {math.sin(theta)!r} {-math.cos(theta)!r} 0
+fix bed all bedload/wall flat plane 0 contact walton 0.5 0.4 0.0
+variable vx equal vx[1]
+thermo_style custom step time v_vx
+thermo_modify format float %.17g
+thermo 1
+run 200
+write_data after.data pair ij
+"""
+    names, rows = thermo_table(run_script(tmp_path, second, name="in.second").stdout)
+    t, vx = rows[:, names.index("Time")], rows[:, names.index("v_vx")]
+    slope = np.polyfit(t[1:], vx[1:], 1)[0]
+    assert slope == pytest.approx(5.0 / 7.0 * G_EFF * math.sin(theta), rel=SLOPE_RTOL)
+    assert "1 1 walton 0.5 0.4 0" in (tmp_path / "after.data").read_text()

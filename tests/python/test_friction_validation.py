@@ -11,7 +11,8 @@ import pytest
 from bedload import runner
 from bedload.readers import DumpFile
 
-pytestmark = pytest.mark.validation
+# up to an hour each on this machine: the suite's 10-minute limit is for the standard tests
+pytestmark = [pytest.mark.validation, pytest.mark.timeout(3600)]
 
 D = 0.5
 REPOSE_DEGREES = (20.0, 26.0)    # spheres with mu = 0.4, no rolling resistance (20-24 measured)
