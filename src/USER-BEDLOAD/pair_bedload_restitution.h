@@ -168,6 +168,8 @@ class PairBedloadRestitution : public Pair {
   double friction_energy();
   void friction_restore();
   int friction_positions(double &worst);
+  bool add_overlapping_pairs(double allowed);
+  void build_friction_adjacency();
   BEDLOAD::SolveBodies solve_bodies();
   void check_frictional();
   std::vector<BEDLOAD::FrictionContact> fcontacts;

@@ -25,6 +25,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <unordered_set>
 
 using namespace LAMMPS_NS;
 using BEDLOAD::FrictionContact;
@@ -42,6 +43,9 @@ constexpr double kEnergyRoundOff = 1e-12;
 constexpr int kMaxBedNear = 4;
 // post-stabilisation pushes overlaps above the tolerance back to this fraction of it
 constexpr double kPushTarget = 0.5;
+// scans of the neighbor list for pairs the push must take (the first finds what the
+// velocities bring into overlap, the next what the pushes do)
+constexpr int kPushScans = 3;
 }    // namespace
 
 /* ----------------------------------------------------------------------
@@ -283,8 +287,15 @@ void PairBedloadRestitution::friction_contacts(double margin_fraction)
   comm_mode = COMM_COUNT;
   BEDLOAD::forward_comm(comm, this);
 
-  // each grain's contacts in the order of the partners' IDs (the bed's first)
-  BEDLOAD::build_solve_adjacency(fcontacts, nlocal, fadj, [&](int body, int ci) {
+  build_friction_adjacency();
+}
+
+// each local grain's contacts in the order of the partners' IDs (the bed's first, by the
+// bed grain's index), so that its sums do not depend on neighbor or rank order
+void PairBedloadRestitution::build_friction_adjacency()
+{
+  const tagint *tag = atom->tag;
+  BEDLOAD::build_solve_adjacency(fcontacts, atom->nlocal, fadj, [&](int body, int ci) {
     const FrictionContact &c = fcontacts[ci];
     if (c.b < 0)
       return static_cast<double>(-1 - static_cast<double>(finfo[ci].key & 0xFFFFFFFFull));
@@ -468,36 +479,112 @@ int PairBedloadRestitution::friction_positions(double &worst)
     return -(finfo[k].gap + along - bed_start[k]);
   };
   int passes = 0;
-  for (;;) {
-    double local_worst = 0.0;
-    for (size_t k = 0; k < fcontacts.size(); k++) {
-      FrictionContact &c = fcontacts[k];
-      double reach = 0.0;
-      const double overlap = overlap_of(k, reach);
-      local_worst = std::max(local_worst, overlap / reach);
-      c.step = Vec3::Zero();
-      if (overlap > allowed * reach)
-        c.step = (c.normal_mass * (overlap - pushed_to * reach)) * c.normal;
-    }
-    MPI_Allreduce(&local_worst, &worst, 1, MPI_DOUBLE, MPI_MAX, world);
-    if (worst <= allowed * (1.0 + 1e-9) || passes >= max_iterations) return passes;
-    // displacements: inverse mass times the pushes, in the adjacency's order
-    for (int i = 0; i < nlocal; i++) {
-      const int first = fadj.start[i], last = fadj.start[i + 1];
-      if (first == last || f_inv_mass[i] == 0.0) continue;
-      Vec3 sum = Vec3::Zero();
-      for (int e = first; e < last; e++) {
-        const int entry = fadj.entries[e];
-        const Vec3 &step = fcontacts[std::abs(entry) - 1].step;
-        if (entry > 0)
-          sum += step;
-        else
-          sum -= step;
+  for (int scan = 0;; scan++) {
+    // pairs the post-contact velocities bring into overlap that were not contacts of the
+    // solve (too far apart for it at the start of the step): pushed apart with the others
+    if (scan < kPushScans && add_overlapping_pairs(allowed)) {
+      for (FrictionContact &c : fcontacts) {
+        const double sum = solve_count[c.a] * f_inv_mass[c.a] +
+            (c.b >= 0 ? solve_count[c.b] * f_inv_mass[c.b] : 0.0);
+        c.normal_mass = sum > 0.0 ? 1.0 / sum : 0.0;
       }
-      for (int d = 0; d < 3; d++) x[i][d] += f_inv_mass[i] * sum[d];
+      bed_start.resize(fcontacts.size(), 0.0);
     }
-    comm_mode = COMM_POS;
-    BEDLOAD::forward_comm(comm, this);
-    passes++;
+    const int scanned = passes;
+    for (;;) {
+      double local_worst = 0.0;
+      for (size_t k = 0; k < fcontacts.size(); k++) {
+        FrictionContact &c = fcontacts[k];
+        double reach = 0.0;
+        const double overlap = overlap_of(k, reach);
+        local_worst = std::max(local_worst, overlap / reach);
+        c.step = Vec3::Zero();
+        if (overlap > allowed * reach)
+          c.step = (c.normal_mass * (overlap - pushed_to * reach)) * c.normal;
+      }
+      MPI_Allreduce(&local_worst, &worst, 1, MPI_DOUBLE, MPI_MAX, world);
+      if (worst <= allowed * (1.0 + 1e-9) || passes >= max_iterations) break;
+      // displacements: inverse mass times the pushes, in the adjacency's order
+      for (int i = 0; i < nlocal; i++) {
+        const int first = fadj.start[i], last = fadj.start[i + 1];
+        if (first == last || f_inv_mass[i] == 0.0) continue;
+        Vec3 sum = Vec3::Zero();
+        for (int e = first; e < last; e++) {
+          const int entry = fadj.entries[e];
+          const Vec3 &step = fcontacts[std::abs(entry) - 1].step;
+          if (entry > 0)
+            sum += step;
+          else
+            sum -= step;
+        }
+        for (int d = 0; d < 3; d++) x[i][d] += f_inv_mass[i] * sum[d];
+      }
+      comm_mode = COMM_POS;
+      BEDLOAD::forward_comm(comm, this);
+      passes++;
+    }
+    // done when the last scan found nothing to push, or the caps
+    if (passes == scanned || scan + 1 >= kPushScans || passes >= max_iterations) return passes;
   }
+}
+
+/* ----------------------------------------------------------------------
+   grain pairs of the neighbor list, not yet contacts, that the velocities now
+   would leave overlapping by more than `allowed` (a fraction of the reach) at
+   the end of the step: added to the contacts (for the position push only), the
+   counts and the adjacency rebuilt. Returns true on every rank if any rank
+   added one.
+------------------------------------------------------------------------- */
+
+bool PairBedloadRestitution::add_overlapping_pairs(double allowed)
+{
+  double **x = atom->x;
+  double **v = atom->v;
+  const tagint *tag = atom->tag;
+  const int nlocal = atom->nlocal;
+  const double dt = update->dt;
+  std::unordered_set<std::uint64_t> known;
+  for (size_t k = 0; k < fcontacts.size(); k++)
+    if (fcontacts[k].b >= 0) known.insert(finfo[k].key);
+  int added = 0;
+  const int inum = list->inum;
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = list->ilist[ii];
+    for (int jj = 0; jj < list->numneigh[i]; jj++) {
+      const int j = list->firstneigh[i][jj] & NEIGHMASK;
+      if (tag[j] == tag[i] || (frozen(i) && frozen(j))) continue;
+      const int a = tag[i] < tag[j] ? i : j, b = tag[i] < tag[j] ? j : i;
+      Vec3 r = Vec3::Zero();
+      for (int d = 0; d < 3; d++) r[d] = x[a][d] + dt * v[a][d] - (x[b][d] + dt * v[b][d]);
+      const double reach = atom->radius[a] + atom->radius[b];
+      const double distance = r.norm();
+      if (distance >= reach * (1.0 - allowed) || distance <= 0.0) continue;
+      const std::uint64_t key = pair_key(tag[a], tag[b]);
+      if (known.count(key)) continue;
+      FrictionContact c;
+      c.a = a;
+      c.b = b;
+      c.normal = r / distance;
+      c.lever_a = atom->radius[a];
+      c.lever_b = atom->radius[b];
+      FrictionInfo info;
+      info.key = key;
+      info.gap = distance - reach;
+      info.e_n = info.beta0 = info.rest = 0.0;
+      info.u0 = Vec3::Zero();
+      info.impacting = false;
+      fcontacts.push_back(c);
+      finfo.push_back(info);
+      if (a < nlocal) solve_count[a] += 1.0;
+      if (b < nlocal) solve_count[b] += 1.0;
+      added = 1;
+    }
+  }
+  int any = 0;
+  MPI_Allreduce(&added, &any, 1, MPI_INT, MPI_MAX, world);
+  if (!any) return false;
+  comm_mode = COMM_COUNT;
+  BEDLOAD::forward_comm(comm, this);
+  build_friction_adjacency();
+  return true;
 }
