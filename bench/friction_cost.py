@@ -64,12 +64,16 @@ def main():
     parser.add_argument("--steps", type=int, default=500)
     parser.add_argument("--mu", type=float, default=0.4)
     parser.add_argument("--before", type=Path, help="another lmp_bedload: today's baseline")
+    parser.add_argument("--start", type=Path,
+                        help="run 3's stage-2 start (a main job's OUT/run3/multi/init.data); "
+                             "default: made as bench/wallclock.py makes it")
     parser.add_argument("--out", type=Path, default=REPO / "bench" / "results" / "friction")
     args = parser.parse_args()
     args.out.mkdir(parents=True, exist_ok=True)
     case = model.case(3)
-    start = wallclock.make_start(3, REPO / "bench" / "results" / "wallclock" / "starts",
-                                 args.grains, Settings.single_grains, args.single_blocks)
+    start = args.start or wallclock.make_start(
+        3, REPO / "bench" / "results" / "wallclock" / "starts", args.grains,
+        Settings.single_grains, args.single_blocks)
     lmp = runner.lmp_bedload_path()
     full = wallclock.script(case, start, 2, case.bed, wallclock.CASES[8][1], args.warmup,
                             args.steps)

@@ -268,7 +268,7 @@ void PairBedloadRestitution::friction_contacts(double margin_fraction)
         FrictionInfo info;
         // the grain's ID and the bed grain's index (a key no pair of atom IDs has)
         info.key = (static_cast<std::uint64_t>(tag[i]) << 32) ^
-            (0xFFFFFFFFull - (static_cast<std::uint64_t>(near[k].key) & 0x7FFFFFFFull));
+            (0xFFFFFFFFULL - (static_cast<std::uint64_t>(near[k].key) & 0x7FFFFFFFULL));
         info.gap = near[k].gap;
         info.e_n = law.e_n;
         info.beta0 = law.beta0;
@@ -298,7 +298,7 @@ void PairBedloadRestitution::build_friction_adjacency()
   BEDLOAD::build_solve_adjacency(fcontacts, atom->nlocal, fadj, [&](int body, int ci) {
     const FrictionContact &c = fcontacts[ci];
     if (c.b < 0)
-      return static_cast<double>(-1 - static_cast<double>(finfo[ci].key & 0xFFFFFFFFull));
+      return static_cast<double>(-1 - static_cast<double>(finfo[ci].key & 0xFFFFFFFFULL));
     return static_cast<double>(tag[c.a == body ? c.b : c.a]);
   });
 }

@@ -193,8 +193,8 @@ struct World {
   int add(const Vec3 &position, double mass, double r, bool fixed)
   {
     x.push_back(position);
-    v.push_back(Vec3::Zero());
-    w.push_back(Vec3::Zero());
+    v.emplace_back(Vec3::Zero());
+    w.emplace_back(Vec3::Zero());
     inv_mass.push_back(fixed ? 0.0 : 1.0 / mass);
     inv_inertia.push_back(fixed ? 0.0 : 1.0 / BEDLOAD::sphere_inertia(mass, r));
     radius.push_back(r);
