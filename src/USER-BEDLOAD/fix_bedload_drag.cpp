@@ -355,7 +355,12 @@ void FixBedloadDrag::init()
   int dim = 0;
   contact_solve_step =
       force->pair && force->pair->extract(BEDLOAD::kContactSolveInterface, dim) != nullptr;
-  rotate = atom->omega_flag && atom->torque_flag;
+  // spins: from the torques of the pair style (pair granular, the walton law's solve sets
+  // omega itself); pair bedload/restitution's restitution law makes none, so its grains
+  // keep the seed's step exactly, at no cost (doc page, "Rotation")
+  const bool torque_free_pair = force->pair &&
+      force->pair->extract(BEDLOAD::kColliderInterface, dim) != nullptr && !contact_solve_step;
+  rotate = atom->omega_flag && atom->torque_flag && !torque_free_pair;
 }
 
 /* ----------------------------------------------------------------------
