@@ -483,11 +483,9 @@ int PairBedloadRestitution::friction_positions(double &worst)
     // pairs the post-contact velocities bring into overlap that were not contacts of the
     // solve (too far apart for it at the start of the step): pushed apart with the others
     if (scan < kPushScans && add_overlapping_pairs(allowed)) {
-      for (FrictionContact &c : fcontacts) {
-        const double sum = solve_count[c.a] * f_inv_mass[c.a] +
-            (c.b >= 0 ? solve_count[c.b] * f_inv_mass[c.b] : 0.0);
-        c.normal_mass = sum > 0.0 ? 1.0 / sum : 0.0;
-      }
+      // the split masses with the new counts (the solve is done: only the normal one is used)
+      const BEDLOAD::SolveBodies bodies = solve_bodies();
+      for (FrictionContact &c : fcontacts) BEDLOAD::set_split_masses(c, bodies);
       bed_start.resize(fcontacts.size(), 0.0);
     }
     const int scanned = passes;
