@@ -19,6 +19,10 @@
                                                // the flow at a grain centre x; `variables`
                                                // holds the values of its variable
                                                // coefficients at that grain, in table order
+     static constexpr bool kKnowsRotation;     // rotation() gives the fluid's rotation
+     Vec3 rotation(const double *x, const FlowAxes &axes) const;
+                                               // half the flow's vorticity at x (1/time):
+                                               // what keyword 'spin' relaxes spins towards
 
    No LAMMPS headers: the fix evaluates the variables and the unit tests call
    the same kernels. C++11.
@@ -29,6 +33,8 @@
 
 #include "bedload_kernels.h"
 #include "bedload_submodel.h"
+
+#include <Eigen/Geometry>    // cross product
 
 #include <string>
 
@@ -57,6 +63,8 @@ struct FlowNone {
   {
     return Vec3::Zero();
   }
+  static constexpr bool kKnowsRotation = true;
+  Vec3 rotation(const double *, const FlowAxes &) const { return Vec3::Zero(); }
 };
 
 // flow uniform Ux Uy Uz: one velocity everywhere.
@@ -91,6 +99,8 @@ struct FlowUniform {
   {
     return u;
   }
+  static constexpr bool kKnowsRotation = true;
+  Vec3 rotation(const double *, const FlowAxes &) const { return Vec3::Zero(); }
 };
 
 // flow log ustar kappa ks datum: the log law over a rough bed (log_law_velocity) along the
@@ -141,6 +151,17 @@ struct FlowLog {
     flow[axes.streamwise] = log_law_velocity(x[axes.vertical], law, scale);
     return flow;
   }
+  // U = U(h) e_s with h along e_v: curl U = U'(h) e_v x e_s, U' = (u*/kappa) / (h - datum)
+  // where the law holds (zero below k_s/30, where U is zero)
+  static constexpr bool kKnowsRotation = true;
+  Vec3 rotation(const double *x, const FlowAxes &axes) const
+  {
+    const double above_bed = x[axes.vertical] - law.datum;
+    Vec3 spin = Vec3::Zero();
+    if (above_bed * 30.0 <= law.ks) return spin;
+    const Vec3 streamwise = Vec3::Unit(axes.streamwise), vertical = Vec3::Unit(axes.vertical);
+    return (0.5 * scale / above_bed) * vertical.cross(streamwise);
+  }
 };
 
 // flow variable v_Ux v_Uy v_Uz: each component an equal- or atom-style variable, or NULL
@@ -168,6 +189,9 @@ struct FlowVariable {
   {
     return variables;
   }
+  // the variables give the velocity at a grain, not its gradient
+  static constexpr bool kKnowsRotation = false;
+  Vec3 rotation(const double *, const FlowAxes &) const { return Vec3::Zero(); }
 };
 
 // The profiles of bedload_submodel_list.h: an id each (FlowLogId, ...), in list order, and

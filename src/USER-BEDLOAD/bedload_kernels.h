@@ -203,6 +203,17 @@ BEDLOAD_ALWAYS_INLINE Vec3 relaxed_velocity(const Vec3 &u0, const Vec3 &accel, c
   return u0 + (h * phi1(lambda * h)) * (accel + lambda * (flow - u0));
 }
 
+// Spin drag (fix bedload/drag keyword 'spin stokes'): Stokes' torque on a sphere of
+// diameter d spinning at omega in fluid that rotates at Omega (half its vorticity),
+// -pi rho nu d^3 (omega - Omega) (Lamb 1932, art. 334; rotational Reynolds numbers
+// omega d^2 / (4 nu) up to about 10), over the grain's own moment of inertia m d^2 / 10
+// (the fluid adds none to a sphere's): the spin's relaxation rate (1/time), so that
+// relaxed_velocity() integrates the spin with any torque exactly over a step.
+BEDLOAD_ALWAYS_INLINE double stokes_spin_rate(double mass, double diameter, double rho, double nu)
+{
+  return 10.0 * kPi * rho * nu * diameter / mass;
+}
+
 // Displacement over time h: x(h) - x0 = u0 h + h^2 phi2(lambda h) (a + lambda (U - u0)).
 inline Vec3 relaxed_displacement(const Vec3 &u0, const Vec3 &accel, const Vec3 &flow, double lambda,
                                  double h)

@@ -79,7 +79,8 @@ FixBedloadDrag::FixBedloadDrag(LAMMPS *lmp, int narg, char **arg) :
     fluid_state(nullptr), flow_height(nullptr),
     nmax_state(0), force_local{0, 0, 0, 0, 0, 0}, force_total{0, 0, 0, 0, 0, 0},
     force_reduced(false), first_half_loop(nullptr), second_half_loop(nullptr),
-    store_outputs_loop(nullptr), free_step_loop(nullptr), contact_solve_step(false), rotate(false)
+    store_outputs_loop(nullptr), free_step_loop(nullptr), contact_solve_step(false), rotate(false),
+    spin_drag(false), spin_loop(nullptr)
 {
   BEDLOAD::cite_model(lmp);
   BEDLOAD::require_sphere_grains(lmp, "fix bedload/drag");
@@ -148,6 +149,8 @@ void FixBedloadDrag::parse_args(int narg, char **arg)
       iarg += parse_weight(iarg, narg, arg);
     } else if (strcmp(keyword, "flow") == 0) {
       iarg += parse_flow(iarg, narg, arg);
+    } else if (strcmp(keyword, "spin") == 0) {
+      iarg += parse_spin(iarg, narg, arg);
     } else if (strcmp(keyword, "axes") == 0) {
       parse_axes(iarg, narg, arg);
       have_axes = true;
@@ -155,7 +158,7 @@ void FixBedloadDrag::parse_args(int narg, char **arg)
     } else {
       error->all(FLERR,
                  "fix bedload/drag: unknown keyword '{}' (valid: fluid, drag, addedmass, weight, "
-                 "flow, axes)",
+                 "flow, axes, spin)",
                  keyword);
     }
   }
@@ -166,6 +169,49 @@ void FixBedloadDrag::parse_args(int narg, char **arg)
                "fix bedload/drag: keyword 'axes' orients the log law and needs 'flow log' (the "
                "flow is {} here)",
                BEDLOAD::flow_profiles()[flow_id].name);
+  if (spin_drag) {
+    bool knows_rotation = true;
+    switch (flow_id) {
+#define BEDLOAD_FLOW_PROFILE(S)                  \
+  case BEDLOAD::S##Id:                           \
+    knows_rotation = BEDLOAD::S::kKnowsRotation; \
+    break;
+#include "bedload_submodel_list.h"
+#undef BEDLOAD_FLOW_PROFILE
+    }
+    if (!knows_rotation)
+      error->all(FLERR,
+                 "fix bedload/drag: keyword 'spin stokes' takes the spins towards the fluid's "
+                 "rotation, which 'flow {}' does not give (its variables are the velocity at a "
+                 "grain, not its gradient); use flow none, uniform or log",
+                 BEDLOAD::flow_profiles()[flow_id].name);
+  }
+}
+
+/* ----------------------------------------------------------------------
+   spin stokes | spin off: the fluid's torque on spinning grains (atom_style sphere's
+   omega); returns the words read
+------------------------------------------------------------------------- */
+
+int FixBedloadDrag::parse_spin(int iarg, int narg, char **arg)
+{
+  if (iarg + 1 >= narg)
+    error->all(FLERR, "fix bedload/drag: keyword 'spin' needs a style: stokes or off");
+  const char *style = arg[iarg + 1];
+  if (strcmp(style, "off") == 0) {
+    spin_drag = false;
+  } else if (strcmp(style, "stokes") == 0) {
+    if (!atom->omega_flag)
+      error->all(FLERR,
+                 "fix bedload/drag: keyword 'spin stokes' needs per-atom angular velocity "
+                 "(atom_style sphere), atom_style {} has none",
+                 atom->atom_style);
+    spin_drag = true;
+  } else {
+    error->all(FLERR, "fix bedload/drag: keyword 'spin' has no style '{}' (valid: stokes, off)",
+               style);
+  }
+  return 2;
 }
 
 /* ----------------------------------------------------------------------
@@ -470,11 +516,11 @@ void FixBedloadDrag::initial_integrate(int /*vflag*/)
     // Moreau-Jean: every smooth force's velocity change of the whole step now; the contact
     // solve then gives the post-contact velocities, final_integrate moves the grains
     (this->*free_step_loop)();
-    if (rotate) rotate_by(dtv);
+    spin_by(dtv);
     return;
   }
   (this->*first_half_loop)();
-  if (rotate) rotate_by(dtf);
+  spin_by(dtf);
 }
 
 void FixBedloadDrag::final_integrate()
@@ -485,12 +531,52 @@ void FixBedloadDrag::final_integrate()
   }
   if (flow_num_variables > 0) evaluate_flow_variables();
   (this->*second_half_loop)();
-  if (rotate) rotate_by(dtf);
+  spin_by(dtf);
+}
+
+// the spins over h: the torques of other styles (rotate) and the fluid's (spin_drag)
+void FixBedloadDrag::spin_by(double h)
+{
+  if (spin_drag)
+    (this->*spin_loop)(h);
+  else if (rotate)
+    rotate_by(h);
+}
+
+/* ----------------------------------------------------------------------
+   spin stokes: d omega/dt = torque / I + k (Omega - omega), k = stokes_spin_rate, Omega
+   half the flow's vorticity at the grain centre, integrated exactly for torque and
+   Omega constant over h (relaxed_velocity, as the translational step): stable for
+   any k h. The torques count where rotate is on (as rotate_by).
+------------------------------------------------------------------------- */
+
+template <class Flow> void FixBedloadDrag::spin_with_drag(double h)
+{
+  const Flow &flow = model<Flow>();
+  double **x = atom->x;
+  double **omega = atom->omega;
+  double **torque = atom->torque;
+  const double *radius = atom->radius, *rmass = atom->rmass;
+  const int *mask = atom->mask;
+  const int nlocal = (igroup == atom->firstgroup) ? atom->nfirst : atom->nlocal;
+  for (int i = 0; i < nlocal; i++) {
+    if (!(mask[i] & groupbit)) continue;
+    const double diameter = 2.0 * radius[i];
+    const double rate = BEDLOAD::stokes_spin_rate(rmass[i], diameter, rho_fluid, nu_fluid);
+    Vec3 accel = Vec3::Zero();
+    if (rotate) {
+      const double inertia = 0.1 * rmass[i] * diameter * diameter;
+      accel = Vec3(torque[i][0], torque[i][1], torque[i][2]) / inertia;
+    }
+    const Vec3 w(omega[i][0], omega[i][1], omega[i][2]);
+    const Vec3 next = BEDLOAD::relaxed_velocity(w, accel, flow.rotation(x[i], axes), rate, h);
+    for (int k = 0; k < 3; k++) omega[i][k] = next[k];
+  }
 }
 
 /* ----------------------------------------------------------------------
    spins: omega += h torque / I, I = (2/5) m r^2, the grain's own moment of inertia
-   (the fluid adds no rotational inertia, and exerts no torque): the torques of any
+   (the fluid adds no rotational inertia; its torque is spin_with_drag's): the torques of any
    other style (pair granular) are integrated as fix nve/sphere does
 ------------------------------------------------------------------------- */
 
@@ -569,6 +655,7 @@ template <class Flow, class Law> void FixBedloadDrag::select_loops()
   store_outputs_loop = &FixBedloadDrag::store_outputs<Flow, Law>;
   free_step_loop = weight_on ? &FixBedloadDrag::second_half<Flow, Law, true, true>
                              : &FixBedloadDrag::second_half<Flow, Law, false, true>;
+  spin_loop = &FixBedloadDrag::spin_with_drag<Flow>;
 }
 
 /* ----------------------------------------------------------------------

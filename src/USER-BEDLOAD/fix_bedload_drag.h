@@ -116,6 +116,12 @@ class FixBedloadDrag : public Fix {
   // steps around the forces. Spins (atom_style sphere) take the torques of other styles.
   bool contact_solve_step;
   bool rotate;
+  // keyword 'spin stokes': the fluid's torque on the spins (bedload_kernels.h,
+  // stokes_spin_rate), with the flow's rotation (the profile's rotation())
+  bool spin_drag;
+  void (FixBedloadDrag::*spin_loop)(double h);
+  void spin_by(double h);
+  template <class Flow> void spin_with_drag(double h);
   void rotate_by(double h);
   void move_with_velocities();
 
@@ -129,6 +135,7 @@ class FixBedloadDrag : public Fix {
   int parse_flow(int iarg, int narg, char **arg);
   int parse_weight(int iarg, int narg, char **arg);
   void parse_axes(int iarg, int narg, char **arg);
+  int parse_spin(int iarg, int narg, char **arg);
   std::string flow_keyword() const;
   void fold_constants();
   void check_constants();

@@ -347,6 +347,71 @@ TEST(FlowKernels, VariableReturnsTheGrainsValues)
   EXPECT_EQ(BEDLOAD::FlowVariable::kNumVariables, 3);
 }
 
+// half the vorticity, (1/2) curl U, by central differences of the profile's velocity
+Vec3 half_curl(const BEDLOAD::FlowLog &flow, const BEDLOAD::FlowAxes &axes, const double *x,
+               double step)
+{
+  double grad[3][3];    // grad[j][i] = dU_i / dx_j
+  for (int j = 0; j < 3; j++) {
+    double up[3] = {x[0], x[1], x[2]}, down[3] = {x[0], x[1], x[2]};
+    up[j] += step;
+    down[j] -= step;
+    const Vec3 du = flow.velocity(up, axes, Vec3::Zero()) - flow.velocity(down, axes, Vec3::Zero());
+    for (int i = 0; i < 3; i++) grad[j][i] = du[i] / (2.0 * step);
+  }
+  return 0.5 * Vec3(grad[1][2] - grad[2][1], grad[2][0] - grad[0][2], grad[0][1] - grad[1][0]);
+}
+
+TEST(FlowKernels, RotationIsHalfTheVorticity)
+{
+  // the log law's rotation against central differences of its velocity (error of order
+  // (step / height)^2 U' ~ 1e-9 relative), on two orientations; none and uniform: zero
+  const BEDLOAD::FlowLog flow = BEDLOAD::FlowLog::make(numbers({9.4, 0.4, kD, -0.3}));
+  const BEDLOAD::FlowAxes upright;
+  BEDLOAD::FlowAxes sideways;
+  sideways.streamwise = 2;
+  sideways.vertical = 0;
+  for (const BEDLOAD::FlowAxes &axes : {upright, sideways})
+    for (double height : {0.05, 0.5, 3.0, 40.0}) {
+      double x[3] = {1.5, 2.5, -0.5};
+      x[axes.vertical] = height;
+      const Vec3 expected = half_curl(flow, axes, x, 1e-5 * (height + 0.3));
+      const Vec3 rotation = flow.rotation(x, axes);
+      EXPECT_LT((rotation - expected).norm(), 1e-8 * expected.norm()) << "height " << height;
+      // (1/2) U' along e_v x e_s, U' = (u*/kappa) / (h - datum)
+      const double half_shear = 0.5 * 9.4 / 0.4 / (height + 0.3);
+      EXPECT_NEAR(rotation.norm(), half_shear, kRoundoff * half_shear);
+    }
+  // below datum + ks/30 the law gives U = 0: no rotation
+  const double low[3] = {0.0, -0.3 + kD / 60.0, 0.0};
+  EXPECT_EQ(flow.rotation(low, upright), Vec3::Zero());
+  const double x[3] = {1.0, 2.0, 3.0};
+  EXPECT_EQ(BEDLOAD::FlowNone().rotation(x, upright), Vec3::Zero());
+  EXPECT_EQ(BEDLOAD::FlowUniform::make(numbers({30.0, -2.0, 0.5})).rotation(x, upright),
+            Vec3::Zero());
+  EXPECT_TRUE(BEDLOAD::FlowLog::kKnowsRotation);
+  EXPECT_FALSE(BEDLOAD::FlowVariable::kKnowsRotation);
+}
+
+TEST(SpinKernels, StokesTorqueOverTheGrainsInertia)
+{
+  // k = pi rho nu d^3 / (m d^2 / 10); integrated exactly by relaxed_velocity: the spin's
+  // exponential decay towards the fluid's rotation, and the steady state Omega + T / (I k)
+  const double mass = 2.65 * BEDLOAD::kPi / 6.0 * kD * kD * kD;
+  const double rate = BEDLOAD::stokes_spin_rate(mass, kD, kRho, kNu);
+  const double torque_coeff = BEDLOAD::kPi * kRho * kNu * kD * kD * kD,
+               inertia = 0.1 * mass * kD * kD;
+  EXPECT_NEAR(rate, torque_coeff / inertia, kRoundoff * rate);
+  const Vec3 omega0(30.0, -5.0, 2.0), fluid(0.0, 0.0, -4.0), accel(1.0, 2.0, -3.0);
+  for (double h : {1e-6, 1e-3, 0.5, 20.0}) {
+    const Vec3 free = BEDLOAD::relaxed_velocity(omega0, Vec3::Zero(), fluid, rate, h);
+    const Vec3 expected = fluid + (omega0 - fluid) * std::exp(-rate * h);
+    EXPECT_LT((free - expected).norm(), 1e-13 * omega0.norm()) << "h " << h;
+  }
+  const Vec3 steady = BEDLOAD::relaxed_velocity(omega0, accel, fluid, rate, 1e4 / rate);
+  EXPECT_LT((steady - (fluid + accel / rate)).norm(), 1e-12 * omega0.norm());
+}
+
 // ---------------------------------------------------------------------------------------
 // drag kernels
 // ---------------------------------------------------------------------------------------

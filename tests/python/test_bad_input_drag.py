@@ -177,6 +177,14 @@ BAD = [
     ("axes-without-log", drag("fluid 1 0.01 flow uniform 10 0 0 axes x y"),
      "keyword 'axes' orients the log law and needs 'flow log' (the flow is uniform here)"),
     ("unknown-keyword", drag("fluid 1 0.01 viscosity 3"), "unknown keyword 'viscosity'"),
+    ("spin-missing-style", drag("fluid 1 0.01 spin"),
+     "fix bedload/drag: keyword 'spin' needs a style: stokes or off"),
+    ("spin-unknown-style", drag("fluid 1 0.01 spin viscous"),
+     "fix bedload/drag: keyword 'spin' has no style 'viscous' (valid: stokes, off)"),
+    ("spin-twice", drag("fluid 1 0.01 spin stokes spin off"), "keyword 'spin' given twice"),
+    ("spin-flow-variable", drag("fluid 1 0.01 flow variable v_u NULL NULL spin stokes"),
+     "keyword 'spin stokes' takes the spins towards the fluid's rotation, which 'flow "
+     "variable' does not give"),
     # -- the scene around it
     ("timestep-negative", [("timestep", "timestep -0.001")],
      "fix bedload/drag: the time step (timestep command) must be a finite number > 0, got -0.001"),
