@@ -75,7 +75,7 @@ PairBedloadRestitution::PairBedloadRestitution(LAMMPS *lmp) :
     total_collisions(0.0), frozen_groupbit(0), comm_mode(COMM_STATE), last_impulse_step(-1),
     solve_count(nullptr), v_before(nullptr), contact_start(nullptr), solve_out{}, run_missed(0.0),
     total_missed(0.0), total_unconverged(0.0), total_fallbacks(0.0), missed_warned(false),
-    friction_warm_step(-1), bed(nullptr), observer(nullptr)
+    contact_memory(nullptr), bed(nullptr), observer(nullptr)
 {
   BEDLOAD::cite_model(lmp);
   single_enable = 0;
@@ -92,6 +92,9 @@ PairBedloadRestitution::~PairBedloadRestitution()
 {
   delete[] pvector;
   free_work();
+  // the warm starts go with the style (LAMMPS deletes the pair styles before the fixes)
+  if (contact_memory && modify && BEDLOAD::find_fix_by_id(modify, contact_memory_id()))
+    modify->delete_fix(contact_memory_id());
   if (allocated) {
     memory->destroy(setflag);
     memory->destroy(cutsq);
@@ -274,6 +277,7 @@ void PairBedloadRestitution::init_style()
   if (force->newton_pair == 0 && comm->nprocs > 1)
     error->warning(FLERR, "pair bedload/restitution does not use newton_pair; ignoring it");
   check_frictional();
+  if (frictional) find_contact_memory();
   BEDLOAD::request_half_newtoff_neighbor_list(neighbor, this, instance_me);
   if (neighbor->delay > 0 || neighbor->every > 1 || !neighbor->dist_check)
     error->warning(FLERR,
@@ -644,7 +648,9 @@ void PairBedloadRestitution::compute(int eflag, int vflag)
 {
   ev_init(eflag, vflag);
   if (frictional) {
-    friction_step();
+    // the setup of a run has the last step's post-contact velocities: nothing to solve
+    // (a solve there would also replace the warm starts with its impulses, about zero)
+    if (!update->setupflag) friction_step();
     return;
   }
   grow_work();

@@ -186,8 +186,12 @@ class PairBedloadRestitution : public Pair {
   BEDLOAD::SweepMemory sweep_memory;
   std::vector<double> f_inv_mass, f_inv_inertia;
   std::vector<double> f_before;    // local grains: v and omega before the solve (6 each)
-  std::unordered_map<std::uint64_t, std::array<double, 4>> friction_warm;
-  bigint friction_warm_step;
+  // the warm starts: each grain's resting contacts of the last step, by partner (an
+  // internal fix, so that they move with the grains and go into restart files)
+  class FixBedloadContactMemory *contact_memory;
+  std::string contact_memory_id() const;
+  void find_contact_memory();
+  double partner_id(int k, int body) const;
 
   BEDLOAD::FluidInertia fluid;    // of fix bedload/drag (none: zeros, the grains' own masses)
   BEDLOAD::BedConstraint *bed;    // for grains squeezed against the bed (or none)

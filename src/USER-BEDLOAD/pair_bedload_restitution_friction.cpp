@@ -18,6 +18,8 @@
 #include "bedload_compat.h"
 #include "comm.h"
 #include "error.h"
+#include "fix_bedload_contact_memory.h"
+#include "modify.h"
 #include "neigh_list.h"
 #include "neighbor.h"
 #include "update.h"
@@ -294,13 +296,38 @@ void PairBedloadRestitution::friction_contacts(double margin_fraction)
 // bed grain's index), so that its sums do not depend on neighbor or rank order
 void PairBedloadRestitution::build_friction_adjacency()
 {
-  const tagint *tag = atom->tag;
   BEDLOAD::build_solve_adjacency(fcontacts, atom->nlocal, fadj, [&](int body, int ci) {
-    const FrictionContact &c = fcontacts[ci];
-    if (c.b < 0)
-      return static_cast<double>(-1 - static_cast<double>(finfo[ci].key & 0xFFFFFFFFULL));
-    return static_cast<double>(tag[c.a == body ? c.b : c.a]);
+    return partner_id(ci, body);
   });
+}
+
+// contact k's other body as seen from `body` (one of its two): the partner's atom ID, or
+// for the bed -1 - the bed grain's index (as the low half of the contact's key holds it)
+double PairBedloadRestitution::partner_id(int k, int body) const
+{
+  const FrictionContact &c = fcontacts[k];
+  if (c.b < 0) return static_cast<double>(-1 - static_cast<double>(finfo[k].key & 0xFFFFFFFFULL));
+  return static_cast<double>(atom->tag[c.a == body ? c.b : c.a]);
+}
+
+/* ----------------------------------------------------------------------
+   the warm starts' fix (internal, BEDLOAD/CONTACT_MEMORY): found by its ID, or
+   created. The ID is fixed, so that read_restart hands the fix its rows.
+------------------------------------------------------------------------- */
+
+std::string PairBedloadRestitution::contact_memory_id() const
+{
+  return "BEDLOAD_CONTACT_MEMORY";
+}
+
+void PairBedloadRestitution::find_contact_memory()
+{
+  Fix *fix = BEDLOAD::find_fix_by_id(modify, contact_memory_id());
+  if (!fix) fix = modify->add_fix(contact_memory_id() + " all BEDLOAD/CONTACT_MEMORY");
+  contact_memory = dynamic_cast<FixBedloadContactMemory *>(fix);
+  if (!contact_memory)
+    error->all(FLERR, "pair bedload/restitution: fix {} is not the style's own contact memory",
+               contact_memory_id());
 }
 
 /* ----------------------------------------------------------------------
@@ -351,29 +378,29 @@ void PairBedloadRestitution::friction_targets(bool restitution)
 }
 
 /* ----------------------------------------------------------------------
-   warm start: a resting contact starts from its impulse of the last step
-   (its tangential part in the new tangent plane, within the cone), where no
-   atom can have changed rank since, so that the start does not depend on
-   the decomposition
+   warm start: a resting contact starts from its impulse of the last step (its
+   tangential part in the new tangent plane, within the cone), as the grain
+   that is local here (a, or else b) kept it. The rows move with the grains,
+   so the start does not depend on the decomposition, on neighbor list
+   rebuilds or on where a run starts.
 ------------------------------------------------------------------------- */
 
 void PairBedloadRestitution::friction_warm_start()
 {
-  const bool warm_ok = neighbor->ago > 0 && friction_warm_step == update->ntimestep - 1;
-  if (warm_ok)
-    for (size_t k = 0; k < fcontacts.size(); k++) {
-      if (finfo[k].impacting) continue;
-      const auto found = friction_warm.find(finfo[k].key);
-      if (found == friction_warm.end()) continue;
-      FrictionContact &c = fcontacts[k];
-      const std::array<double, 4> &last = found->second;
-      Vec3 pt(last[1], last[2], last[3]);
-      pt -= pt.dot(c.normal) * c.normal;
-      const double limit = c.mu * last[0], size = pt.norm();
-      if (size > limit) pt *= size > 0.0 ? limit / size : 0.0;
-      c.impulse_n = last[0];
-      c.impulse_t = pt;
-    }
+  const int nlocal = atom->nlocal;
+  for (size_t k = 0; k < fcontacts.size(); k++) {
+    if (finfo[k].impacting) continue;
+    FrictionContact &c = fcontacts[k];
+    const int body = c.a < nlocal ? c.a : c.b;
+    const double *last = contact_memory->find(body, partner_id(static_cast<int>(k), body));
+    if (!last) continue;
+    Vec3 pt(last[1], last[2], last[3]);
+    pt -= pt.dot(c.normal) * c.normal;
+    const double limit = c.mu * last[0], size = pt.norm();
+    if (size > limit) pt *= size > 0.0 ? limit / size : 0.0;
+    c.impulse_n = last[0];
+    c.impulse_t = pt;
+  }
   BEDLOAD::SolveBodies s = solve_bodies();
   BEDLOAD::apply_accumulated(fcontacts, fadj, s);
   comm_mode = COMM_VEL_OMEGA;
@@ -401,15 +428,20 @@ int PairBedloadRestitution::friction_solve(double tolerance, bool &converged)
   return sweeps;
 }
 
+// each local grain keeps its resting contacts' impulses, in the order of its partners' IDs
+// (so which are kept, should a row fill, does not depend on the ranks either)
 void PairBedloadRestitution::friction_keep_warm()
 {
-  friction_warm.clear();
-  for (size_t k = 0; k < fcontacts.size(); k++) {
-    const FrictionContact &c = fcontacts[k];
-    if (finfo[k].impacting || c.impulse_n <= 0.0) continue;
-    friction_warm[finfo[k].key] = {c.impulse_n, c.impulse_t[0], c.impulse_t[1], c.impulse_t[2]};
+  const int nlocal = atom->nlocal;
+  for (int i = 0; i < nlocal; i++) {
+    contact_memory->clear(i);
+    for (int e = fadj.start[i]; e < fadj.start[i + 1]; e++) {
+      const int k = std::abs(fadj.entries[e]) - 1;
+      const FrictionContact &c = fcontacts[k];
+      if (finfo[k].impacting || c.impulse_n <= 0.0) continue;
+      if (!contact_memory->add(i, partner_id(k, i), c.impulse_n, c.impulse_t.data())) break;
+    }
   }
-  friction_warm_step = update->ntimestep;
 }
 
 // kinetic energy, translational (inertial mass) and rotational, of the mobile grains with

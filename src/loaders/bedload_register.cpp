@@ -36,9 +36,11 @@ namespace BEDLOAD {
 void register_styles(LAMMPS *lmp)
 {
 #define BEDLOAD_FIX(name, Class, info) (*lmp->modify->fix_map)[name] = &fix_creator<Class>;
+#define BEDLOAD_INTERNAL_FIX(name, Class, info) BEDLOAD_FIX(name, Class, info)
 #define BEDLOAD_PAIR(name, Class, info) (*lmp->force->pair_map)[name] = &pair_creator<Class>;
 #include "bedload_style_list.h"
 #undef BEDLOAD_FIX
+#undef BEDLOAD_INTERNAL_FIX
 #undef BEDLOAD_PAIR
 }
 

@@ -6,6 +6,7 @@
 #define BEDLOAD_STYLE_HEADERS_H
 
 #include "fix_bedload_collisions.h"
+#include "fix_bedload_contact_memory.h"
 #include "fix_bedload_converge.h"
 #include "fix_bedload_drag.h"
 #include "fix_bedload_wall.h"

@@ -6,6 +6,9 @@
 
    BEDLOAD_FIX(name, Class, "one-line description")
    BEDLOAD_PAIR(name, Class, "one-line description")
+   BEDLOAD_INTERNAL_FIX(name, Class, "one-line description"): a fix the styles create
+   for themselves, not for input scripts (no doc page, not in the help); registered
+   where the includer defines the macro
 ------------------------------------------------------------------------- */
 
 BEDLOAD_FIX("bedload/drag", FixBedloadDrag,
@@ -19,3 +22,8 @@ BEDLOAD_FIX("bedload/converge", FixBedloadConverge,
             "block-by-block convergence of binned running statistics, optional stop")
 BEDLOAD_PAIR("bedload/restitution", PairBedloadRestitution,
              "hard-sphere grain-grain collisions with restitution e_p, f_p (doc/model.md Eqs. 4-6)")
+
+#ifdef BEDLOAD_INTERNAL_FIX
+BEDLOAD_INTERNAL_FIX("BEDLOAD/CONTACT_MEMORY", FixBedloadContactMemory,
+                     "internal: the walton law's warm starts, per grain")
+#endif

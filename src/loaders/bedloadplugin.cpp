@@ -37,6 +37,8 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   plugin.info = description;                        \
   plugin.creator.v2 = &fix_creator<Class>;          \
   (*register_plugin)(&plugin, lmp);
+#define BEDLOAD_INTERNAL_FIX(style_name, Class, description) \
+  BEDLOAD_FIX(style_name, Class, description)
 #define BEDLOAD_PAIR(style_name, Class, description) \
   plugin.style = "pair";                             \
   plugin.name = style_name;                          \
@@ -45,5 +47,6 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   (*register_plugin)(&plugin, lmp);
 #include "bedload_style_list.h"
 #undef BEDLOAD_FIX
+#undef BEDLOAD_INTERNAL_FIX
 #undef BEDLOAD_PAIR
 }

@@ -249,6 +249,37 @@ def test_pour_same_on_any_rank_count(tmp_path, nprocs):
         (many / "final.dump").read_text().split("ITEM: ATOMS")[1]
 
 
+@pytest.mark.parametrize("split", ["runs", "restart"])
+def test_warm_starts_survive_runs_and_restarts(tmp_path, split):
+    """The solve's warm starts move with the grains and go into restart files: the pour in
+    two runs, on 2 ranks, or continued from a restart file, gives bitwise the state of one
+    run on 1 rank (with cold starts at the second run the states differ)."""
+    total, split_at = 400, 300    # by step 300 many grains rest on the bottom and each other
+    whole = pour_scene(total)
+    one = tmp_path / "one"
+    one.mkdir()
+    run_script(one, whole)
+    two = tmp_path / "two"
+    two.mkdir()
+    if split == "runs":
+        run_script(two, whole.replace(f"run {total}", f"run {split_at}\nrun {total - split_at}"), nprocs=2)
+    else:
+        first, dump = whole.split(f"run {total}")
+        run_script(two, first + f"run {split_at}\nwrite_restart pour.restart\n", name="in.first")
+        second = f"""read_restart pour.restart
+comm_modify vel yes
+neigh_modify delay 0 every 1 check yes
+group bottom type 2
+group grains type 1
+pair_style bedload/restitution frozen bottom
+fix drag grains bedload/drag fluid 1.0 0.01 drag linear 0.4 24 addedmass 0.5 weight {G} 0 -1 0
+timestep 5e-4
+run {total - split_at}{dump}"""
+        run_script(two, second, name="in.second")
+    assert (one / "final.dump").read_text().split("ITEM: ATOMS")[1] == \
+        (two / "final.dump").read_text().split("ITEM: ATOMS")[1]
+
+
 def test_friction_example(tmp_path):
     """examples/friction/in.friction: grain 1 rolls at (5/7) g' sin(theta), grain 2 ends
     rolling without slip."""
