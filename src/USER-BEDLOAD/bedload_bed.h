@@ -41,6 +41,7 @@ struct BedNear {
   Vec3 normal = Vec3(0.0, 1.0, 0.0);    // unit, from the bed grain centre (or plane) to the grain
   double gap = 0.0;                     // surface to surface, < 0: overlapping (length)
   long key = 0;                         // which bed grain (0 for the plane): warm starts
+  int surface = 0;                      // whose contact law: 0 the bed's, 1 the side walls'
 };
 
 // Where a grain of radius r touching the bed surface from above has its centre.

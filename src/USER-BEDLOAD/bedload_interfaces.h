@@ -46,8 +46,9 @@ class BedConstraint {
   // the geometry query of the frictional solve: what of the bed local grain i is within
   // `margin` (length) of, at most max (0: not a grain of the bed's group, or clear of it)
   virtual int bed_near(int i, double margin, BedNear *out, int max) = 0;
-  // the bed's contact law (per bed: fix bedload/wall's keyword contact)
-  virtual const ContactLaw &bed_contact_law() const = 0;
+  // the contact law of a surface of the bed (BedNear::surface: 0 the bed, fix
+  // bedload/wall's keyword contact; 1 its side walls, keyword sides)
+  virtual const ContactLaw &bed_contact_law(int surface) const = 0;
 
  protected:
   // not deleted through the interface (the style that offers it owns itself); non-virtual,

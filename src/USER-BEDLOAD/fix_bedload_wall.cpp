@@ -56,8 +56,11 @@ constexpr double kHistogramRangeMin = 1e-100, kHistogramRangeMax = 1e100;
 constexpr int kRestartVersion = 2;
 
 const char *const kKeywords =
-    "plane, diameter, origin, sigma, restitution, coeffs, contact, rest, maxcontacts, "
+    "plane, diameter, origin, sigma, restitution, coeffs, contact, sides, rest, maxcontacts, "
     "histogram, events, bedfile";
+// the side walls' keys among the bed's contacts (bed grains have their indices)
+constexpr long kSideLoKey = 0x7FFFFFF0L;
+constexpr long kSideHiKey = 0x7FFFFFF1L;
 
 }    // namespace
 
@@ -67,12 +70,12 @@ FixBedloadWall::FixBedloadWall(LAMMPS *lmp, int narg, char **arg) :
     FixBedloadPerAtom(lmp, narg, arg, NCOL), bed_model(BEDLOAD::BED_BedFlat), plane(0.0),
     bed_diameter(0.0), origin(0.0), origin_set(false), height_sigma(0.0), sigma_set(false),
     resolve_fn(nullptr), hold_and_save_fn(nullptr), keep_off_fn(nullptr), near_fn(nullptr),
-    coeff_e(0.0), coeff_f(0.0), coeffs_set(false), solved_by_pair(false), rest_speed(0.0),
-    rest_auto(true), max_contacts(10), nbins(50), vmax(0.0), lmax(0.0), hmax(0.0), vmax_set(false),
-    lmax_set(false), hmax_set(false), sums{}, step_contacts(0), step_projected(0),
-    step_max_contacts(0), reduced_sums{}, reduced_step{}, reduced_at(-1), clock(0.0),
-    time_offset(0.0), restart_time_pending(false), restart_time(0.0), restart_step(0),
-    events_every(100), events_fp(nullptr)
+    coeff_e(0.0), coeff_f(0.0), coeffs_set(false), sides_on(false), side_lo(0.0), side_hi(0.0),
+    solved_by_pair(false), rest_speed(0.0), rest_auto(true), max_contacts(10), nbins(50), vmax(0.0),
+    lmax(0.0), hmax(0.0), vmax_set(false), lmax_set(false), hmax_set(false), sums{},
+    step_contacts(0), step_projected(0), step_max_contacts(0), reduced_sums{}, reduced_step{},
+    reduced_at(-1), clock(0.0), time_offset(0.0), restart_time_pending(false), restart_time(0.0),
+    restart_step(0), events_every(100), events_fp(nullptr)
 {
   BEDLOAD::cite_model(lmp);
   BEDLOAD::require_sphere_grains(lmp, kStyle);
@@ -230,6 +233,16 @@ void FixBedloadWall::parse_args(int narg, char **arg)
           BEDLOAD::read_contact_law("contact", arg + iarg + 1, narg - iarg - 1, bed_law, used);
       if (!problem.empty()) error->all(FLERR, "{}: {}", kStyle, problem);
       iarg += 1 + used;
+    } else if (strcmp(keyword, "sides") == 0) {
+      need("sides", 2, "zlo zhi and a contact law");
+      side_lo = number(iarg + 1, "sides zlo", BEDLOAD::any_finite());
+      side_hi = number(iarg + 2, "sides zhi", BEDLOAD::any_finite());
+      int used = 0;
+      const std::string problem =
+          BEDLOAD::read_contact_law("sides", arg + iarg + 3, narg - iarg - 3, side_law, used);
+      if (!problem.empty()) error->all(FLERR, "{}: {}", kStyle, problem);
+      sides_on = true;
+      iarg += 3 + used;
     } else if (strcmp(keyword, "coeffs") == 0) {
       need("coeffs", 2, "file name");
       coeff_file = arg[iarg + 1];
@@ -293,6 +306,18 @@ void FixBedloadWall::parse_args(int narg, char **arg)
                "fix bedload/wall: keyword 'contact' sets the bed's contact law; give it without "
                "'restitution' or 'coeffs'");
   if (!coeff_file.empty()) read_coeffs(coeff_file, coeff_name);
+  if (sides_on) {
+    if (domain->dimension != 3)
+      error->all(FLERR, "fix bedload/wall: keyword 'sides' (walls z = zlo and z = zhi) needs 3d");
+    if (!(side_lo < side_hi))
+      error->all(FLERR, "fix bedload/wall: keyword 'sides' needs zlo < zhi, got {} {}", side_lo,
+                 side_hi);
+    if (!side_law.frictional() || !bed_law.frictional())
+      error->all(FLERR,
+                 "fix bedload/wall: keyword 'sides' needs the walton law, on the side walls "
+                 "('sides zlo zhi walton e_n mu beta0') and on the bed ('contact walton e_n mu "
+                 "beta0'): the side walls are contacts of the frictional solve");
+  }
   if (contact_given && !bed_law.frictional()) {
     coeff_e = bed_law.restitution.e;
     coeff_f = bed_law.restitution.f;
@@ -937,7 +962,30 @@ bool FixBedloadWall::hold_on_bed(int i)
 int FixBedloadWall::bed_near(int i, double margin, BEDLOAD::BedNear *out, int max)
 {
   if (!(atom->mask[i] & groupbit)) return 0;
-  return (this->*near_fn)(i, margin, out, max);
+  const int found = (this->*near_fn)(i, margin, out, max);
+  if (!sides_on) return found;
+  return found + near_sides(i, margin, out + found, max - found);
+}
+
+// the side walls within `margin` of grain i: planes of infinite mass, normals into the channel
+int FixBedloadWall::near_sides(int i, double margin, BEDLOAD::BedNear *out, int max) const
+{
+  const double z = atom->x[i][2], r = atom->radius[i];
+  int found = 0;
+  const double gap_lo = z - side_lo - r, gap_hi = side_hi - z - r;
+  if (gap_lo < margin && found < max) {
+    out[found].normal = Vec3(0.0, 0.0, 1.0);
+    out[found].gap = gap_lo;
+    out[found].key = kSideLoKey;
+    out[found++].surface = 1;
+  }
+  if (gap_hi < margin && found < max) {
+    out[found].normal = Vec3(0.0, 0.0, -1.0);
+    out[found].gap = gap_hi;
+    out[found].key = kSideHiKey;
+    out[found++].surface = 1;
+  }
+  return found;
 }
 
 template <class Model>

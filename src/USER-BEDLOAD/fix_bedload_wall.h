@@ -80,7 +80,10 @@ class FixBedloadWall : public FixBedloadPerAtom, public BEDLOAD::BedConstraint {
   // the geometry query of the frictional solve (keyword contact walton): the pair solves
   // the bed's contacts with its own, this fix then leaves positions and velocities alone
   int bed_near(int i, double margin, BEDLOAD::BedNear *out, int max) override;
-  const BEDLOAD::ContactLaw &bed_contact_law() const override { return bed_law; }
+  const BEDLOAD::ContactLaw &bed_contact_law(int surface) const override
+  {
+    return surface == 1 ? side_law : bed_law;
+  }
 
  private:
   // bed: the bed style (a sub-model of bedload_bed_models.h) and its geometry
@@ -104,6 +107,12 @@ class FixBedloadWall : public FixBedloadPerAtom, public BEDLOAD::BedConstraint {
   double coeff_e, coeff_f;    // tangential and normal restitution, Eq. 3
   bool coeffs_set;
   BEDLOAD::ContactLaw bed_law;    // keyword contact (default: restitution e f)
+  // keyword sides: planes z = side_lo and z = side_hi that keep the grains between them
+  // (a channel's side walls), with their own contact law (the walton law only)
+  bool sides_on;
+  double side_lo, side_hi;
+  BEDLOAD::ContactLaw side_law;
+  int near_sides(int i, double margin, BEDLOAD::BedNear *out, int max) const;
   bool solved_by_pair;            // the walton law: the pair's solve has the bed's contacts
   double rest_speed;              // normal rebound speed below which a grain rests (velocity)
   bool rest_auto;                 // threshold from the submerged weight: sqrt(2 g' 0.01 d)

@@ -37,12 +37,17 @@ namespace {
 // pairs closer than this fraction of r_i + r_j (or than twice their relative speed closes in
 // a step) are contacts
 constexpr double kNearFraction = 0.01;
-// the solve stops when no sweep changes a contact velocity by more than this fraction of
-// the step's velocity scale (the largest approach, or g' dt): at rest the warm start meets
-// it at once, and a resting grain moves by far less than 1e-6 d in 10^4 steps
-constexpr double kFrictionTolerance = 1e-6;
+// the solve stops when no sweep changes a contact velocity by more than the larger of: this
+// fraction of the fastest impact's approach (the accuracy of Walton's law in a collision) ...
+constexpr double kImpactTolerance = 1e-6;
+// ... and this fraction of the resting scale, the larger of g' dt and the fastest approach
+// of any contact: an error of the solve's size, in the same direction every step, moves a
+// resting grain by kRestTolerance g' dt^2 per step (1.5e-7 cm in 10^4 steps for the 0.5 cm
+// grain in water at dt = 1e-3 s, 3e-7 d); at 1e-6 resting grains wandered by 1e-6 d
+constexpr double kRestTolerance = 3e-8;
 constexpr double kEnergyRoundOff = 1e-12;
-constexpr int kMaxBedNear = 4;
+// bed contacts of one grain at most: bed grains, and the side walls
+constexpr int kMaxBedNear = 6;
 // post-stabilisation pushes overlaps above the tolerance back to this fraction of it
 constexpr double kPushTarget = 0.5;
 // scans of the neighbor list for pairs the push must take (the first finds what the
@@ -99,22 +104,28 @@ void PairBedloadRestitution::friction_step()
     f_inv_inertia[i] = fixed ? 0.0 : 1.0 / BEDLOAD::sphere_inertia(atom->rmass[i], atom->radius[i]);
   }
   friction_contacts(kNearFraction);
+  friction_targets(true);
 
-  // velocity scale of the step: the fastest approach, or the submerged weight's g' dt
-  double scale = 0.0, worst_overlap = 0.0;
+  // velocity scales of the step: the fastest impact's approach; the resting scale, the
+  // fastest approach of any contact or the submerged weight's g' dt
+  double impact_scale = 0.0, rest_scale = 0.0, worst_overlap = 0.0;
   for (size_t k = 0; k < fcontacts.size(); k++) {
     const FrictionContact &c = fcontacts[k];
-    scale = std::max(scale, -finfo[k].u0.dot(c.normal));
+    const double approach = -finfo[k].u0.dot(c.normal);
+    rest_scale = std::max(rest_scale, approach);
+    if (finfo[k].impacting) impact_scale = std::max(impact_scale, approach);
     const double reach = atom->radius[c.a] + (c.b >= 0 ? atom->radius[c.b] : 0.0);
     worst_overlap = std::max(worst_overlap, -finfo[k].gap / reach);
   }
   for (int i = 0; i < nlocal; i++)
     if (solve_count[i] > 0.0 && !frozen(i) && fluid.gravity > 0.0)
-      scale = std::max(
-          scale, BEDLOAD::submerged_gravity(atom->rmass[i], 2.0 * atom->radius[i], fluid) * dt);
-  double local_max[2] = {scale, worst_overlap}, global_max[2] = {0.0, 0.0};
-  MPI_Allreduce(local_max, global_max, 2, MPI_DOUBLE, MPI_MAX, world);
-  const double tolerance = kFrictionTolerance * global_max[0];
+      rest_scale =
+          std::max(rest_scale,
+                   BEDLOAD::submerged_gravity(atom->rmass[i], 2.0 * atom->radius[i], fluid) * dt);
+  double local_max[3] = {impact_scale, rest_scale, worst_overlap}, global_max[3] = {0.0, 0.0, 0.0};
+  MPI_Allreduce(local_max, global_max, 3, MPI_DOUBLE, MPI_MAX, world);
+  const double tolerance =
+      std::max(kImpactTolerance * global_max[0], kRestTolerance * global_max[1]);
 
   // v and omega before the solve (the energy check's restart point)
   double **v = atom->v;
@@ -127,7 +138,6 @@ void PairBedloadRestitution::friction_step()
     }
   const double energy_before = friction_energy();
 
-  friction_targets(true);
   friction_warm_start();
   bool converged = true;
   int sweeps = friction_solve(tolerance, converged);
@@ -173,7 +183,7 @@ void PairBedloadRestitution::friction_step()
   pvector[OUT_CONTACTS] = contacts_here;
   pvector[OUT_VITER] = root ? sweeps : 0.0;
   pvector[OUT_PITER] = root ? pushes : 0.0;
-  pvector[OUT_OVERLAP] = root ? std::max(global_max[1], worst_end) : 0.0;
+  pvector[OUT_OVERLAP] = root ? std::max(global_max[2], worst_end) : 0.0;
   pvector[OUT_MISSED] = root ? total_missed : 0.0;
   pvector[OUT_UNCONVERGED] = root ? total_unconverged : 0.0;
   pvector[OUT_FALLBACKS] = root ? total_fallbacks : 0.0;
@@ -252,15 +262,17 @@ void PairBedloadRestitution::friction_contacts(double margin_fraction)
     }
   }
 
-  // the bed: a partner of infinite mass at rest, with the bed's own law
+  // the bed and its side walls: partners of infinite mass at rest, with their own laws
   if (bed) {
-    const BEDLOAD::ContactWalton law = bed->bed_contact_law().walton;
+    const BEDLOAD::ContactWalton laws[2] = {bed->bed_contact_law(0).walton,
+                                            bed->bed_contact_law(1).walton};
     BEDLOAD::BedNear near[kMaxBedNear];
     for (int i = 0; i < nlocal; i++) {
       if (frozen(i)) continue;
       const double margin = margin_fraction * radius[i] + 2.0 * dt * velocity(i).norm();
       const int found = bed->bed_near(i, margin, near, kMaxBedNear);
       for (int k = 0; k < found; k++) {
+        const BEDLOAD::ContactWalton &law = laws[near[k].surface == 1 ? 1 : 0];
         FrictionContact c;
         c.a = i;
         c.b = -1;

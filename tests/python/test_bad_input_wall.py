@@ -148,6 +148,20 @@ CASES = [
      "'coeffs'"),
     ("contact-walton-without-pair", wall("regular diameter 0.5 contact walton 0.5 0.4 0"),
      f"{S}: 'contact walton' needs pair bedload/restitution with the walton law"),
+    # side walls (keyword sides; the 3d cases are in test_friction.py)
+    ("sides-one-value", wall("regular diameter 0.5 contact walton 0.5 0.4 0 sides 1"),
+     f"{S}: keyword 'sides' needs 2 value(s): zlo zhi and a contact law"),
+    ("sides-no-law", wall("regular diameter 0.5 contact walton 0.5 0.4 0 sides -1 1"),
+     f"{S}: keyword 'sides' needs a contact law: restitution or walton"),
+    ("sides-unknown-law", wall("regular diameter 0.5 contact walton 0.5 0.4 0 sides -1 1 hertz"),
+     f"{S}: keyword 'sides' needs a contact law (restitution or walton), got 'hertz'"),
+    ("sides-zlo-nan", wall("regular diameter 0.5 contact walton 0.5 0.4 0 sides nan 1 walton "
+                           "0.5 0.4 0"), f"{S}: sides zlo must be a finite number, got 'nan'"),
+    ("sides-walton-mu-negative", wall("regular diameter 0.5 contact walton 0.5 0.4 0 sides -1 1 "
+                                      "walton 0.5 -1 0"),
+     f"{S}: keyword 'sides walton' mu (friction coefficient) must be a finite number >= 0"),
+    ("sides-2d", wall("regular diameter 0.5 contact walton 0.5 0.4 0 sides -1 1 walton 0.5 0.4 0"),
+     f"{S}: keyword 'sides' (walls z = zlo and z = zhi) needs 3d"),
     # restitution
     ("e-above-1", wall("regular diameter 0.5 restitution 1.3 0.4"),
      f"{S}: restitution e (tangential) must be a number from 0 to 1, got '1.3'"),

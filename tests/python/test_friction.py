@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from bedload import runner
-from conftest import example_copy, thermo_table
+from conftest import assert_clear_lammps_error, example_copy, thermo_table
 
 G = 981.0                  # cm/s^2
 SIGMA = 2.65               # grain density (g/cm^3)
@@ -83,6 +83,64 @@ def test_incline_rolls_or_slides(tmp_path, mu, theta_deg):
         assert np.all(omz == 0.0)
     if rolls:    # no slip at the contact point: v = -omega_z r
         np.testing.assert_allclose(vx[1:] + omz[1:] * D / 2, 0.0, atol=1e-9 * vx[-1])
+
+
+def side_wall_scene(mu, theta_deg, side, steps=1000, dt=1e-4):
+    """A grain against a side wall of fix bedload/wall (keyword sides), gravity tilted into
+    that wall by 90 - theta degrees: the wall is an incline, the bed far below."""
+    theta = math.radians(theta_deg)
+    lo, hi = -4.0, 4.0
+    z0, gz = (lo + D / 2, -math.cos(theta)) if side == "lo" else (hi - D / 2, math.cos(theta))
+    return header(box="0 10 -60 10 -5 5") + f"""create_atoms 1 single 5 5 {z0!r}
+set type 1 diameter {D}
+set type 1 density {SIGMA}
+pair_style bedload/restitution
+pair_coeff * * walton 0.5 0.9 0.0
+fix drag all bedload/drag fluid {RHO_DRY} 0.01 drag off addedmass 0 weight {G} {math.sin(theta)!r} 0 {gz!r}
+fix bed all bedload/wall flat plane -50 contact walton 0.5 0.9 0.0 sides {lo} {hi} walton 0.5 {mu} 0.0
+timestep {dt}
+variable vx equal vx[1]
+variable z equal z[1]
+thermo_style custom step time v_vx v_z
+thermo_modify format float %.17g
+thermo 1
+run {steps}
+"""
+
+
+@pytest.mark.parametrize("mu, theta_deg, side", [(0.4, 15.0, "lo"), (0.4, 60.0, "lo"),
+                                                 (0.1, 15.0, "hi")])
+def test_side_walls_are_inclines(tmp_path, mu, theta_deg, side):
+    """A side wall's own walton law: the grain rolls down it at (5/7) g' sin(theta) while
+    tan(theta) <= (7/2) mu and slides at g' (sin - mu cos) above, and stays on it."""
+    out = run_script(tmp_path, side_wall_scene(mu, theta_deg, side)).stdout
+    names, rows = thermo_table(out)
+    t, vx, z = (rows[:, names.index(c)] for c in ("Time", "v_vx", "v_z"))
+    slope = np.polyfit(t[1:], vx[1:], 1)[0]
+    theta = math.radians(theta_deg)
+    rolls = math.tan(theta) <= 3.5 * mu
+    expected = (5.0 / 7.0 * G_EFF * math.sin(theta) if rolls
+                else G_EFF * (math.sin(theta) - mu * math.cos(theta)))
+    assert slope == pytest.approx(expected, rel=SLOPE_RTOL)
+    wall = -4.0 + D / 2 if side == "lo" else 4.0 - D / 2
+    assert np.max(np.abs(z - wall)) < 1e-9
+
+
+@pytest.mark.parametrize("change, fragment", [
+    ("sides -4.0 4.0 walton 0.5", "sides -4.0 -4.0 walton 0.5"),
+    ("sides -4.0 4.0 walton 0.5 0.1 0.0", "sides -4.0 4.0 restitution 0.5 0.5"),
+    ("contact walton 0.5 0.9 0.0", "restitution 0.7 0.5"),
+], ids=["zlo-not-below-zhi", "restitution-on-sides", "restitution-on-bed"])
+def test_side_walls_bad_input(tmp_path, change, fragment):
+    """Side walls need zlo < zhi and the walton law on them and on the bed."""
+    text = side_wall_scene(0.1, 15.0, "hi").replace(change, fragment, 1)
+    assert fragment in text
+    path = tmp_path / "in.sides"
+    path.write_text(text)
+    proc = runner.run("lmp_bedload", path, check=False, timeout=120)
+    expected = ("keyword 'sides' needs zlo < zhi, got -4 -4" if "-4.0 -4.0" in fragment else
+                "keyword 'sides' needs the walton law, on the side walls")
+    assert_clear_lammps_error(proc, expected)
 
 
 def test_slide_to_roll(tmp_path):

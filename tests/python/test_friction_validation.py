@@ -1,7 +1,7 @@
 """Frictional grains in numbers (issue 24), the long runs, marked validation
 (`./bedload.sh validate`): a heap of 5004 grains poured onto a fixed rough bottom stands at
-its angle of repose with mu = 0.4 and spreads flat with mu = 0; a 10-layer bed of 4600
-grains on a fixed rough bottom stays at rest. Several minutes each on 2 ranks."""
+its angle of repose with mu = 0.4 and spreads flat with mu = 0; a 10-layer bed of 4693
+grains on a fixed rough bottom stays at rest. Ten to twenty minutes each on 2 ranks."""
 
 import math
 
@@ -49,14 +49,15 @@ group grains type 1
 set group grains diameter 0.5 density 2.65
 pair_style bedload/restitution frozen bottom
 pair_coeff * * walton 0.5 {mu} 0.0
-fix drag grains bedload/drag fluid 1.0 0.01 drag linear 0.4 24 addedmass 0.5 weight 981 0 -1 0
+# the water's drag, and its torque on the spins
+fix drag grains bedload/drag fluid 1.0 0.01 drag linear 0.4 24 addedmass 0.5 weight 981 0 -1 0 spin stokes
 compute p all pair bedload/restitution
 compute ke grains ke
 thermo_style custom step time atoms c_p[6] c_p[7] c_p[11] c_p[12] c_p[9] c_ke
 thermo_modify format float %.10g
 thermo 50
 timestep 1e-3
-# one run (a new run starts the solve cold): positions every 1000 steps
+# positions every 1000 steps
 dump at grains custom 1000 heap.*.dump id x y z
 dump_modify at sort id format float %.17g
 run {steps}
@@ -106,6 +107,10 @@ def run_heap(tmp_path, mu, steps=5000):
 
 def positions(frame):
     return np.column_stack([frame[c] for c in ("x", "y", "z")])
+
+
+def unwrapped(frame):
+    return np.column_stack([frame[c] for c in ("xu", "yu", "zu")])
 
 
 @pytest.mark.parametrize("mu, steps", [(0.4, 5000), (0.0, 3000)])
@@ -159,35 +164,42 @@ group grains type 1
 set group grains diameter 0.5 density 2.65
 pair_style bedload/restitution frozen bottom
 pair_coeff * * walton 0.5 0.4 0.0
-fix drag grains bedload/drag fluid 1.0 0.01 drag linear 0.4 24 addedmass 0.5 weight 981 0 -1 0
 compute p all pair bedload/restitution
 compute ke grains ke
 thermo_style custom step time atoms c_p[6] c_p[7] c_p[11] c_p[12] c_p[9] c_ke
 thermo_modify format float %.10g
 thermo 50
 timestep 1e-3
-# one run (a new run starts the solve cold): positions every 1000 steps
-dump at grains custom 1000 bed.*.dump id x y z
+dump at grains custom 1000 bed.*.dump id xu yu zu
 dump_modify at sort id format float %.17g
-run {steps}
+# settling in a fluid ten times as viscous as water: with point contacts a grain held by
+# two contacts swings on them as an undamped pendulum (fix bedload/drag's doc page,
+# "Rotation"); the fluid's torque (spin stokes) damps it, here at 9/s
+fix drag grains bedload/drag fluid 1.0 0.1 drag linear 0.4 24 addedmass 0.5 weight 981 0 -1 0 spin stokes
+run {settle}
+# at rest in water: the warm starts carry on from the settling run
+unfix drag
+fix drag grains bedload/drag fluid 1.0 0.01 drag linear 0.4 24 addedmass 0.5 weight 981 0 -1 0 spin stokes
+run {rest}
 """
 
 
 def test_ten_layer_bed_rests(tmp_path):
-    """At rest for 10 s: no creep, kinetic energy down to round-off of its peak, no step
-    over the overlap tolerance."""
+    """Settled for 3 s in a fluid ten times as viscous as water, then at rest in water for
+    10 s: no creep, kinetic energy down to round-off of its peak, no step over the overlap
+    tolerance."""
     path = tmp_path / "in.bed"
-    settle, rest = 5000, 10000
-    path.write_text(BED.format(steps=settle + rest))
+    settle, rest = 3000, 10000
+    path.write_text(BED.format(settle=settle, rest=rest))
     out = runner.run("lmp_bedload", path, nprocs=2, timeout=3600).stdout
     names, rows = thermo(out)
     final = DumpFile(tmp_path / f"bed.{settle + rest}.dump")[-1]
     before = DumpFile(tmp_path / f"bed.{settle}.dump")[-1]
-    assert len(final["x"]) >= 4600
-    moved = np.max(np.abs(positions(final) - positions(before)))
+    assert len(final["xu"]) >= 4600
+    moved = np.max(np.abs(unwrapped(final) - unwrapped(before)))
     ke = rows[:, names.index("c_ke")]
     sweeps = rows[:, names.index("c_p[7]")]
-    print(f"bed: {len(final['x'])} grains, moved {moved / D:.3g} d in 10 s, KE end/peak "
+    print(f"bed: {len(final['xu'])} grains, moved {moved / D:.3g} d in 10 s, KE end/peak "
           f"{ke[-1] / ke.max():.3g}, sweeps at rest {sweeps[-5:]}")
     assert moved < CREEP_FRACTION * D
     assert ke[-1] < KE_FRACTION * ke.max()
