@@ -33,14 +33,18 @@ neighbor 0.25 bin
 processors * 1 *
 region box block 0 30 -1 90 0 30
 create_box 2 box
-# bottom: 60 x 60 frozen grains on a square grid of spacing d, heights uniform in +-d/4
+# bottom: 60 x 60 frozen grains about a square grid of spacing d, moved by up to d/5 along
+# x and z and with heights uniform in +-d/2, so that the grains above do not stack on the
+# grid's square pockets (frictionless spheres stand in such a crystal, as cannonballs do)
 lattice sc 0.5 origin 0.5 0.5 0.5
 region bottom block 0 30 0 0.5 0 30 units box
 create_atoms 2 region bottom
 group bottom type 2
-variable yb atom 0.25+0.25*0.5*(random(0,1,7)-0.5)
+variable xb atom x+0.2*(random(0,1,5)-0.5)
+variable yb atom 0.25+0.5*(random(0,1,7)-0.5)
+variable zb atom z+0.2*(random(0,1,9)-0.5)
 set group bottom diameter 0.5 density 2.65
-set group bottom y v_yb
+set group bottom x v_xb y v_yb z v_zb
 # the source: a column of 6 x 6 grains 1.1 d apart, 139 layers, above the middle
 lattice sc 0.55 origin 0.5 0.5 0.5
 region column block 13.35 16.65 2.0 78.5 13.35 16.65 units box
@@ -185,11 +189,11 @@ run {rest}
 
 
 def test_ten_layer_bed_rests(tmp_path):
-    """Settled for 3 s in a fluid ten times as viscous as water, then at rest in water for
+    """Settled for 5 s in a fluid ten times as viscous as water, then at rest in water for
     10 s: no creep, kinetic energy down to round-off of its peak, no step over the overlap
     tolerance."""
     path = tmp_path / "in.bed"
-    settle, rest = 3000, 10000
+    settle, rest = 5000, 10000
     path.write_text(BED.format(settle=settle, rest=rest))
     out = runner.run("lmp_bedload", path, nprocs=2, timeout=3600).stdout
     names, rows = thermo(out)
