@@ -7,6 +7,8 @@
 #include "atom.h"
 #include "error.h"
 
+#include <cstddef>
+
 using namespace LAMMPS_NS;
 
 FixBedloadContactMemory::FixBedloadContactMemory(LAMMPS *lmp, int narg, char **arg) :
@@ -32,7 +34,7 @@ const double *FixBedloadContactMemory::find(int i, double partner) const
   const double *r = peratom[i];
   const int count = static_cast<int>(r[0]);
   for (int k = 0; k < count; k++) {
-    const double *slot = r + 1 + kSlotSize * k;
+    const double *slot = r + 1 + static_cast<std::ptrdiff_t>(kSlotSize) * k;
     if (slot[0] == partner) return slot + 1;
   }
   return nullptr;
@@ -43,7 +45,7 @@ bool FixBedloadContactMemory::add(int i, double partner, double impulse_n, const
   double *r = peratom[i];
   const int count = static_cast<int>(r[0]);
   if (count >= kSlots) return false;
-  double *slot = r + 1 + kSlotSize * count;
+  double *slot = r + 1 + static_cast<std::ptrdiff_t>(kSlotSize) * count;
   slot[0] = partner;
   slot[1] = impulse_n;
   for (int d = 0; d < 3; d++) slot[2 + d] = impulse_t[d];
