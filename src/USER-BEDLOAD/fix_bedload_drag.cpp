@@ -11,6 +11,7 @@
 #include "atom.h"
 #include "bedload_args.h"
 #include "bedload_common.h"
+#include "bedload_contact_law.h"
 #include "bedload_drag_lanes.h"
 #include "bedload_interfaces.h"
 #include "citeme.h"
@@ -564,10 +565,9 @@ template <class Flow> void FixBedloadDrag::spin_with_drag(double h)
     const double diameter = 2.0 * radius[i];
     const double rate = BEDLOAD::stokes_spin_rate(rmass[i], diameter, rho_fluid, nu_fluid);
     Vec3 accel = Vec3::Zero();
-    if (rotate) {
-      const double inertia = 0.1 * rmass[i] * diameter * diameter;
-      accel = Vec3(torque[i][0], torque[i][1], torque[i][2]) / inertia;
-    }
+    if (rotate)
+      accel = Vec3(torque[i][0], torque[i][1], torque[i][2]) /
+          BEDLOAD::sphere_inertia(rmass[i], radius[i]);
     const Vec3 w(omega[i][0], omega[i][1], omega[i][2]);
     const Vec3 next = BEDLOAD::relaxed_velocity(w, accel, flow.rotation(x[i], axes), rate, h);
     for (int k = 0; k < 3; k++) omega[i][k] = next[k];
@@ -591,7 +591,7 @@ void FixBedloadDrag::rotate_by(double h)
     if (!(mask[i] & groupbit)) continue;
     const double *t = torque[i];
     if (t[0] == 0.0 && t[1] == 0.0 && t[2] == 0.0) continue;
-    const double scale = h / (0.4 * rmass[i] * radius[i] * radius[i]);
+    const double scale = h / BEDLOAD::sphere_inertia(rmass[i], radius[i]);
     for (int k = 0; k < 3; k++) omega[i][k] += scale * t[k];
   }
 }

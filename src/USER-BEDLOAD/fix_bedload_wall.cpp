@@ -971,18 +971,17 @@ int FixBedloadWall::bed_near(int i, double margin, BEDLOAD::BedNear *out, int ma
 int FixBedloadWall::near_sides(int i, double margin, BEDLOAD::BedNear *out, int max) const
 {
   const double z = atom->x[i][2], r = atom->radius[i];
+  // each wall: its gap to the grain, its normal along z, its key
+  const struct {
+    double gap, normal_z;
+    long key;
+  } walls[2] = {{z - side_lo - r, 1.0, kSideLoKey}, {side_hi - z - r, -1.0, kSideHiKey}};
   int found = 0;
-  const double gap_lo = z - side_lo - r, gap_hi = side_hi - z - r;
-  if (gap_lo < margin && found < max) {
-    out[found].normal = Vec3(0.0, 0.0, 1.0);
-    out[found].gap = gap_lo;
-    out[found].key = kSideLoKey;
-    out[found++].surface = 1;
-  }
-  if (gap_hi < margin && found < max) {
-    out[found].normal = Vec3(0.0, 0.0, -1.0);
-    out[found].gap = gap_hi;
-    out[found].key = kSideHiKey;
+  for (const auto &wall : walls) {
+    if (wall.gap >= margin || found >= max) continue;
+    out[found].normal = Vec3(0.0, 0.0, wall.normal_z);
+    out[found].gap = wall.gap;
+    out[found].key = wall.key;
     out[found++].surface = 1;
   }
   return found;

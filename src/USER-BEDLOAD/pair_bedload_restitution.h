@@ -24,7 +24,6 @@ PairStyle(bedload/restitution,PairBedloadRestitution);
 #include "bedload_interfaces.h"
 #include "bedload_kernels.h"
 
-#include <array>
 #include <cstdint>
 #include <string>
 #include <unordered_map>

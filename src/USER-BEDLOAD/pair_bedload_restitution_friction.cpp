@@ -272,7 +272,7 @@ void PairBedloadRestitution::friction_contacts(double margin_fraction)
       const double margin = margin_fraction * radius[i] + 2.0 * dt * velocity(i).norm();
       const int found = bed->bed_near(i, margin, near, kMaxBedNear);
       for (int k = 0; k < found; k++) {
-        const BEDLOAD::ContactWalton &law = laws[near[k].surface == 1 ? 1 : 0];
+        const BEDLOAD::ContactWalton &law = laws[near[k].surface];
         FrictionContact c;
         c.a = i;
         c.b = -1;

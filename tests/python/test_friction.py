@@ -65,6 +65,15 @@ run {steps}
 """
 
 
+def incline_acceleration(mu, theta_deg):
+    """(rolls, acceleration): a sphere on an incline rolls at (5/7) g' sin(theta) while
+    tan(theta) <= (7/2) mu, and slides at g' (sin - mu cos) above."""
+    theta = math.radians(theta_deg)
+    rolls = math.tan(theta) <= 3.5 * mu
+    return rolls, (5.0 / 7.0 * G_EFF * math.sin(theta) if rolls
+                   else G_EFF * (math.sin(theta) - mu * math.cos(theta)))
+
+
 @pytest.mark.parametrize("mu, theta_deg", [(0.4, 15.0), (0.1, 15.0), (0.0, 15.0), (0.4, 50.0)])
 def test_incline_rolls_or_slides(tmp_path, mu, theta_deg):
     """Rolling at (5/7) g sin(theta) while tan(theta) <= (7/2) mu, sliding at
@@ -73,10 +82,7 @@ def test_incline_rolls_or_slides(tmp_path, mu, theta_deg):
     names, rows = thermo_table(out)
     t, vx, omz, y = (rows[:, names.index(c)] for c in ("Time", "v_vx", "c_omz", "v_y"))
     slope = np.polyfit(t[1:], vx[1:], 1)[0]
-    theta = math.radians(theta_deg)
-    rolls = math.tan(theta) <= 3.5 * mu
-    expected = (5.0 / 7.0 * G_EFF * math.sin(theta) if rolls
-                else G_EFF * (math.sin(theta) - mu * math.cos(theta)))
+    rolls, expected = incline_acceleration(mu, theta_deg)
     assert slope == pytest.approx(expected, rel=SLOPE_RTOL)
     np.testing.assert_allclose(y, D / 2, rtol=0, atol=1e-12)
     if mu == 0.0:
@@ -117,10 +123,7 @@ def test_side_walls_are_inclines(tmp_path, mu, theta_deg, side):
     names, rows = thermo_table(out)
     t, vx, z = (rows[:, names.index(c)] for c in ("Time", "v_vx", "v_z"))
     slope = np.polyfit(t[1:], vx[1:], 1)[0]
-    theta = math.radians(theta_deg)
-    rolls = math.tan(theta) <= 3.5 * mu
-    expected = (5.0 / 7.0 * G_EFF * math.sin(theta) if rolls
-                else G_EFF * (math.sin(theta) - mu * math.cos(theta)))
+    _, expected = incline_acceleration(mu, theta_deg)
     assert slope == pytest.approx(expected, rel=SLOPE_RTOL)
     wall = -4.0 + D / 2 if side == "lo" else 4.0 - D / 2
     assert np.max(np.abs(z - wall)) < 1e-9
