@@ -3,14 +3,21 @@
    walton law, doc page "Friction and rotation"): every contact of a step,
    grain-grain, grain-frozen grain and grain-bed, solved together for its
    impulse in the exact Coulomb cone (non-smooth contact dynamics,
-   Moreau-Jean), by projected Jacobi sweeps with mass splitting (Tonge et
-   al. 2012). LAMMPS-free: the pair and the C++ unit tests run this code;
-   the caller supplies the exchange of ghost velocities between sweeps and
-   the reduction of the residual over ranks.
+   Moreau-Jean), by projected sweeps of one of two kinds (pair keyword
+   sweeps): Jacobi over all contacts at once with mass splitting (Tonge et
+   al. 2012) and Nesterov's momentum, or Gauss-Seidel over colours of the
+   contacts, a contact's colour the cube-map cell of its normal (24 cells),
+   which depends on neither the ranks nor the atom order; two contacts of one
+   grain seldom share a colour (the normals of equal touching spheres on a
+   grain are 60 degrees apart or more) and those that do are solved together
+   by Jacobi with mass splitting. LAMMPS-free: the pair and the C++ unit tests
+   run this code; the caller supplies the exchange of ghost velocities (after
+   each sweep, or each colour) and the reduction of the residual over ranks.
 
    Per contact, the local problem of a sweep is u = u_cur + A (P_n - P_n,cur) n
    + B (P_t - P_t,cur) with the split compliances A, B (bedload_contact_law.h,
-   each body's 1/M and 1/I times its number of contacts). Normal and tangent
+   each body's 1/M and 1/I times its number of contacts, or of contacts of
+   the colour). Normal and tangent
    decouple for spheres, so the exact local solution is: P_n the Signorini
    projection onto >= 0 of the impulse that meets the normal target, then P_t
    the impulse that meets the tangential target, projected radially onto the
@@ -37,6 +44,24 @@
 
 namespace BEDLOAD {
 
+// colours of the Gauss-Seidel sweeps: 6 faces of a cube map x 4 quadrants
+constexpr int kSolveColours = 24;
+// over-relaxation of the sweeps where a contact has neighbours (measured: 1.5 halves the
+// sweeps of plain Gauss-Seidel on dense settling beds, doc/performance.md)
+constexpr double kOverRelaxation = 1.5;
+
+// The colour of a contact from its unit normal: the dominant axis and its sign (a face
+// of the cube map), then the signs of the other two components (a quadrant of the face).
+inline int normal_colour(const Vec3 &n)
+{
+  int axis = 0;
+  if (std::fabs(n[1]) > std::fabs(n[axis])) axis = 1;
+  if (std::fabs(n[2]) > std::fabs(n[axis])) axis = 2;
+  const int face = 2 * axis + (n[axis] < 0.0 ? 1 : 0);
+  const double first = n[(axis + 1) % 3], second = n[(axis + 2) % 3];
+  return 4 * face + 2 * (first >= 0.0 ? 1 : 0) + (second >= 0.0 ? 1 : 0);
+}
+
 // The bodies of the solve, as LAMMPS keeps them (rows of 3 doubles), indexed like the
 // contacts' a and b: local bodies [0, nlocal), then ghosts. inv_mass and inv_inertia are 0
 // for bodies of infinite mass (frozen grains); count is each body's number of contacts
@@ -47,6 +72,8 @@ struct SolveBodies {
   const double *inv_mass = nullptr;
   const double *inv_inertia = nullptr;
   const double *count = nullptr;
+  // each body's contacts of each colour (kSolveColours per body), local and ghosts
+  const double *colour_count = nullptr;
   int nlocal = 0;
 };
 
@@ -65,33 +92,62 @@ struct FrictionContact {
   double normal_compliance = 0.0;     // A_split
   double tangent_compliance = 0.0;    // B_split
   Vec3 step = Vec3::Zero();           // this sweep's impulse increment on a
+  int colour = 0;                     // normal_colour(normal)
+  double relaxation = 1.0;            // of the sweeps' updates: 1 for an isolated contact
 };
 
-inline ContactBodies solve_contact_bodies(const FrictionContact &c, const SolveBodies &s,
-                                          bool split)
+// The bodies of a contact with the inverse masses split by `split`(body): 1, the body's
+// contacts, or its contacts of the contact's colour.
+template <class Split>
+ContactBodies split_contact_bodies(const FrictionContact &c, const SolveBodies &s, Split split)
 {
   ContactBodies bodies;
-  const double ka = split ? s.count[c.a] : 1.0;
+  const double ka = split(c.a);
   bodies.inv_mass_a = ka * s.inv_mass[c.a];
   bodies.inv_inertia_a = ka * s.inv_inertia[c.a];
   bodies.lever_a = c.lever_a;
   bodies.lever_b = c.lever_b;
   if (c.b >= 0) {
-    const double kb = split ? s.count[c.b] : 1.0;
+    const double kb = split(c.b);
     bodies.inv_mass_b = kb * s.inv_mass[c.b];
     bodies.inv_inertia_b = kb * s.inv_inertia[c.b];
   }
   return bodies;
 }
 
-// The split compliances and masses of a contact (counts set first).
-inline void set_split_masses(FrictionContact &c, const SolveBodies &s)
+inline ContactBodies solve_contact_bodies(const FrictionContact &c, const SolveBodies &s,
+                                          bool split)
 {
-  const ContactBodies bodies = solve_contact_bodies(c, s, true);
+  return split_contact_bodies(c, s, [&](int body) {
+    return split ? s.count[body] : 1.0;
+  });
+}
+
+inline void set_masses_from(FrictionContact &c, const ContactBodies &bodies)
+{
   c.normal_compliance = bodies.normal_compliance();
   c.tangent_compliance = bodies.tangential_compliance();
   c.normal_mass = c.normal_compliance > 0.0 ? 1.0 / c.normal_compliance : 0.0;
   c.tangent_mass = c.tangent_compliance > 0.0 ? 1.0 / c.tangent_compliance : 0.0;
+}
+
+// The split compliances and masses of a contact for Jacobi over all contacts (counts set
+// first): the position phase.
+inline void set_split_masses(FrictionContact &c, const SolveBodies &s)
+{
+  set_masses_from(c, solve_contact_bodies(c, s, true));
+}
+
+// The same for the coloured sweeps (colour counts set first), and the contact's
+// relaxation: over-relaxed where either grain has another contact.
+inline void set_colour_masses(FrictionContact &c, const SolveBodies &s)
+{
+  set_masses_from(c, split_contact_bodies(c, s, [&](int body) {
+                    return s.colour_count[static_cast<size_t>(body) * kSolveColours + c.colour];
+                  }));
+  const bool crowded = (s.inv_mass[c.a] > 0.0 && s.count[c.a] > 1.0) ||
+      (c.b >= 0 && s.inv_mass[c.b] > 0.0 && s.count[c.b] > 1.0);
+  c.relaxation = crowded ? kOverRelaxation : 1.0;
 }
 
 BEDLOAD_ALWAYS_INLINE Vec3 row(double *const *array, int i)
@@ -108,14 +164,16 @@ BEDLOAD_ALWAYS_INLINE Vec3 solve_contact_velocity(const FrictionContact &c, cons
   return u;
 }
 
-// One local update from the current relative velocity u: sets c.step (the increment of the
-// impulse on a) and returns the velocity change it makes at the contact (the residual).
+// One local update from the current relative velocity u, over-relaxed by c.relaxation
+// before the projections: sets c.step (the increment of the impulse on a) and returns the
+// velocity change it makes at the contact (the residual).
 BEDLOAD_ALWAYS_INLINE double friction_update(FrictionContact &c, const Vec3 &u)
 {
   const double un = u.dot(c.normal);
   const Vec3 ut = u - un * c.normal;
-  const double pn = std::max(0.0, c.impulse_n + c.normal_mass * (c.target_n - un));
-  Vec3 pt = c.impulse_t + c.tangent_mass * (c.target_t - ut);
+  const double w = c.relaxation;
+  const double pn = std::max(0.0, c.impulse_n + w * (c.normal_mass * (c.target_n - un)));
+  Vec3 pt = c.impulse_t + w * (c.tangent_mass * (c.target_t - ut));
   const double limit = c.mu * pn, size = pt.norm();
   if (size > limit) pt = size > 0.0 ? Vec3(pt * (limit / size)) : Vec3::Zero();
   const double dn = pn - c.impulse_n;
@@ -129,8 +187,12 @@ BEDLOAD_ALWAYS_INLINE double friction_update(FrictionContact &c, const Vec3 &u)
 // Each local body's contacts: entries[start[i] .. start[i + 1]), +(c + 1) where the body is
 // a of contact c, -(c + 1) where it is b, in increasing order of key(body, c) (the partner's
 // atom ID; bed contacts before the grains).
+// by_colour: the contacts of colour k at [colour_start[k], colour_start[k + 1]), each colour in
+// increasing order of the caller's contact key (so a grain's updates within a colour come in
+// the same order on any ranks).
 struct SolveAdjacency {
   std::vector<int> start, entries, fill;
+  std::vector<int> colour_start, by_colour;
 };
 
 template <class Key>
@@ -155,6 +217,55 @@ void build_solve_adjacency(const std::vector<FrictionContact> &contacts, int nlo
               [&](int p, int q) {
                 return key(i, std::abs(p) - 1) < key(i, std::abs(q) - 1);
               });
+}
+
+// Colours every contact by its normal, orders the contacts by colour then `key`(contact),
+// and counts each local body's contacts of each colour into colour_count (nbodies x
+// kSolveColours; the ghosts' rows are left zero, for the caller to bring from their owners).
+template <class ContactKey>
+void build_colour_order(std::vector<FrictionContact> &contacts, int nlocal, int nbodies,
+                        SolveAdjacency &adj, std::vector<double> &colour_count, ContactKey key)
+{
+  adj.colour_start.assign(kSolveColours + 1, 0);
+  colour_count.assign(static_cast<size_t>(nbodies) * kSolveColours, 0.0);
+  for (FrictionContact &c : contacts) {
+    c.colour = normal_colour(c.normal);
+    adj.colour_start[c.colour + 1]++;
+    if (c.a < nlocal) colour_count[static_cast<size_t>(c.a) * kSolveColours + c.colour] += 1.0;
+    if (c.b >= 0 && c.b < nlocal)
+      colour_count[static_cast<size_t>(c.b) * kSolveColours + c.colour] += 1.0;
+  }
+  for (int k = 0; k < kSolveColours; k++) adj.colour_start[k + 1] += adj.colour_start[k];
+  adj.by_colour.resize(contacts.size());
+  std::vector<int> &fill = adj.fill;
+  fill.assign(adj.colour_start.begin(), adj.colour_start.end() - 1);
+  for (int ci = 0; ci < static_cast<int>(contacts.size()); ci++)
+    adj.by_colour[fill[contacts[ci].colour]++] = ci;
+  for (int k = 0; k < kSolveColours; k++)
+    std::sort(adj.by_colour.begin() + adj.colour_start[k],
+              adj.by_colour.begin() + adj.colour_start[k + 1], [&](int p, int q) {
+                return key(p) < key(q);
+              });
+}
+
+// The local bodies of contact c += the effect of its step.
+BEDLOAD_ALWAYS_INLINE void apply_contact_step(const FrictionContact &c, SolveBodies &s)
+{
+  const Vec3 torque_dir = c.normal.cross(c.step);
+  if (c.a < s.nlocal && s.inv_mass[c.a] > 0.0) {
+    const double inv_m = s.inv_mass[c.a], turn = s.inv_inertia[c.a] * c.lever_a;
+    for (int k = 0; k < 3; k++) {
+      s.v[c.a][k] += inv_m * c.step[k];
+      s.omega[c.a][k] -= turn * torque_dir[k];
+    }
+  }
+  if (c.b >= 0 && c.b < s.nlocal && s.inv_mass[c.b] > 0.0) {
+    const double inv_m = s.inv_mass[c.b], turn = s.inv_inertia[c.b] * c.lever_b;
+    for (int k = 0; k < 3; k++) {
+      s.v[c.b][k] -= inv_m * c.step[k];
+      s.omega[c.b][k] -= turn * torque_dir[k];
+    }
+  }
 }
 
 // v and omega of every local body += the effect of its contacts' steps (in adjacency
@@ -266,6 +377,38 @@ int friction_sweeps(std::vector<FrictionContact> &contacts, const SolveAdjacency
         s.omega[i][d] = w + beta * (w - w_last);
       }
     }
+  }
+  converged = false;
+  return max_sweeps;
+}
+
+// Projected Gauss-Seidel sweeps over the colours until no contact's update changes its
+// velocity by more than `tolerance` (velocity) or `max_sweeps`. Within a colour every
+// contact is updated from the velocities before it (Jacobi, masses split by the colour
+// counts), then the steps are applied in by_colour order and exchange() brings ghosts' v
+// and omega up to date; `active`[k] (the same on every rank) skips colours no rank has.
+// reduce_max(x) returns the largest x over all ranks. Returns the sweeps run; `residual`
+// gets the last sweep's largest change, converged false when the cap came first.
+template <class Exchange, class ReduceMax>
+int coloured_sweeps(std::vector<FrictionContact> &contacts, const SolveAdjacency &adj,
+                    SolveBodies &s, const bool *active, int max_sweeps, double tolerance,
+                    Exchange exchange, ReduceMax reduce_max, double &residual, bool &converged)
+{
+  converged = true;
+  for (int sweep = 1; sweep <= max_sweeps; sweep++) {
+    double worst = 0.0;
+    for (int k = 0; k < kSolveColours; k++) {
+      if (!active[k]) continue;
+      const int first = adj.colour_start[k], last = adj.colour_start[k + 1];
+      for (int e = first; e < last; e++) {
+        FrictionContact &c = contacts[adj.by_colour[e]];
+        worst = std::max(worst, friction_update(c, solve_contact_velocity(c, s)));
+      }
+      for (int e = first; e < last; e++) apply_contact_step(contacts[adj.by_colour[e]], s);
+      exchange();
+    }
+    residual = reduce_max(worst);
+    if (residual <= tolerance) return sweep;
   }
   converged = false;
   return max_sweeps;

@@ -70,19 +70,20 @@ PairBedloadRestitution::PairBedloadRestitution(LAMMPS *lmp) :
     Pair(lmp), e_p(nullptr), f_p(nullptr), cut(nullptr), law_id(nullptr), mu(nullptr),
     beta0(nullptr), frictional(0), maxrad(nullptr), max_rounds(kDefaultRounds),
     overlap_tolerance(0.01), solve_enabled(true), max_iterations(kDefaultIterations),
-    rest_auto(true), rest_speed_set(0.0), path_start(nullptr), best_tau(nullptr),
-    best_partner(nullptr), best_index(nullptr), changed(nullptr), recompute(nullptr), nmax_work(0),
-    total_collisions(0.0), frozen_groupbit(0), comm_mode(COMM_STATE), last_impulse_step(-1),
-    solve_count(nullptr), v_before(nullptr), contact_start(nullptr), solve_out{}, run_missed(0.0),
-    total_missed(0.0), total_unconverged(0.0), total_fallbacks(0.0), missed_warned(false),
-    contact_memory(nullptr), bed(nullptr), observer(nullptr)
+    colour_sweeps(false), rest_auto(true), rest_speed_set(0.0), path_start(nullptr),
+    best_tau(nullptr), best_partner(nullptr), best_index(nullptr), changed(nullptr),
+    recompute(nullptr), nmax_work(0), total_collisions(0.0), frozen_groupbit(0),
+    comm_mode(COMM_STATE), last_impulse_step(-1), solve_count(nullptr), v_before(nullptr),
+    contact_start(nullptr), solve_out{}, run_missed(0.0), total_missed(0.0), total_unconverged(0.0),
+    total_fallbacks(0.0), missed_warned(false), contact_memory(nullptr), bed(nullptr),
+    observer(nullptr)
 {
   BEDLOAD::cite_model(lmp);
   single_enable = 0;
   restartinfo = 1;
   writedata = 1;
   no_virial_fdotr_compute = 1;
-  comm_forward = 8;
+  comm_forward = std::max(8, BEDLOAD::kSolveColours);
   nextra = NOUT;
   pvector = new double[nextra];
   for (int k = 0; k < nextra; k++) pvector[k] = 0.0;
@@ -150,7 +151,8 @@ void PairBedloadRestitution::settings(int narg, char **arg)
                    {"frozen", "a group ID"},
                    {"solve", "yes or no"},
                    {"iterations", "an integer N >= 1"},
-                   {"rest", "auto or a speed >= 0"}};
+                   {"rest", "auto or a speed >= 0"},
+                   {"sweeps", "jacobi or colours"}};
   std::vector<std::string> given;
   int iarg = 0;
   while (iarg < narg) {
@@ -161,7 +163,7 @@ void PairBedloadRestitution::settings(int narg, char **arg)
     if (!needs)
       error->all(FLERR,
                  "{}: unknown keyword '{}' (valid: rounds, tolerance, frozen, solve, iterations, "
-                 "rest)",
+                 "rest, sweeps)",
                  kStyle, keyword);
     if (std::find(given.begin(), given.end(), keyword) != given.end())
       error->all(FLERR, "{}: keyword '{}' is given twice (give each keyword once)", kStyle,
@@ -195,6 +197,14 @@ void PairBedloadRestitution::settings(int narg, char **arg)
     } else if (keyword == "iterations") {
       max_iterations = static_cast<int>(
           BEDLOAD::integer_arg(lmp, kStyle, "keyword 'iterations'", value, 1, kMaxIterations));
+    } else if (keyword == "sweeps") {
+      const std::string choice = value;
+      if (choice == "jacobi")
+        colour_sweeps = false;
+      else if (choice == "colours")
+        colour_sweeps = true;
+      else
+        error->all(FLERR, "{}: keyword 'sweeps' needs jacobi or colours, got '{}'", kStyle, choice);
     } else if (keyword == "rest") {
       if (strcmp(value, "auto") == 0) {
         rest_auto = true;
@@ -1274,6 +1284,14 @@ int PairBedloadRestitution::pack_forward_comm(int n, int *list_send, double *buf
     for (int k = 0; k < n; k++) buf[m++] = solve_count[list_send[k]];
     return m;
   }
+  if (comm_mode == COMM_COLOUR_COUNT) {
+    for (int k = 0; k < n; k++) {
+      const double *row =
+          &f_colour_count[static_cast<size_t>(list_send[k]) * BEDLOAD::kSolveColours];
+      for (int q = 0; q < BEDLOAD::kSolveColours; q++) buf[m++] = row[q];
+    }
+    return m;
+  }
   if (comm_mode == COMM_VEL) {
     for (int k = 0; k < n; k++) {
       const int j = list_send[k];
@@ -1337,6 +1355,13 @@ void PairBedloadRestitution::unpack_forward_comm(int n, int first, double *buf)
   double **v = atom->v;
   if (comm_mode == COMM_COUNT) {
     for (int i = first; i < last; i++) solve_count[i] = buf[m++];
+    return;
+  }
+  if (comm_mode == COMM_COLOUR_COUNT) {
+    for (int i = first; i < last; i++) {
+      double *row = &f_colour_count[static_cast<size_t>(i) * BEDLOAD::kSolveColours];
+      for (int q = 0; q < BEDLOAD::kSolveColours; q++) row[q] = buf[m++];
+    }
     return;
   }
   if (comm_mode == COMM_VEL) {

@@ -59,7 +59,15 @@ class PairBedloadRestitution : public Pair {
   void setup() override;
   // forward communication: x, v, path_start, changed | best event | contacts per grain |
   // v | x and the moved flag | v and omega (the walton law's solve)
-  enum CommMode { COMM_STATE, COMM_BEST, COMM_COUNT, COMM_VEL, COMM_POS, COMM_VEL_OMEGA };
+  enum CommMode {
+    COMM_STATE,
+    COMM_BEST,
+    COMM_COUNT,
+    COMM_VEL,
+    COMM_POS,
+    COMM_VEL_OMEGA,
+    COMM_COLOUR_COUNT
+  };
   // compute pair outputs (1-based in the doc page)
   enum Output {
     OUT_COLLISIONS,
@@ -91,6 +99,7 @@ class PairBedloadRestitution : public Pair {
   double overlap_tolerance;    // overlap left alone, as a fraction of r_i + r_j
   bool solve_enabled;          // contact solve after the rounds (keyword solve)
   int max_iterations;          // most iterations of each phase of the contact solve
+  bool colour_sweeps;          // walton law: Gauss-Seidel over colours (keyword sweeps)
   bool rest_auto;              // rest speed from the submerged weight (keyword rest)
   double rest_speed_set;       // rest speed given by the user (velocity)
 
@@ -169,6 +178,7 @@ class PairBedloadRestitution : public Pair {
   int friction_positions(double &worst);
   bool add_overlapping_pairs(double allowed);
   void build_friction_adjacency();
+  void build_friction_colours();
   BEDLOAD::SolveBodies solve_bodies();
   void check_frictional();
   std::vector<BEDLOAD::FrictionContact> fcontacts;
@@ -183,6 +193,9 @@ class PairBedloadRestitution : public Pair {
   std::vector<FrictionInfo> finfo;
   BEDLOAD::SolveAdjacency fadj;
   BEDLOAD::SweepMemory sweep_memory;
+  // each grain's contacts of each colour (local and ghosts), the colours any rank has
+  std::vector<double> f_colour_count;
+  bool f_colour_active[BEDLOAD::kSolveColours] = {};
   std::vector<double> f_inv_mass, f_inv_inertia;
   std::vector<double> f_before;    // local grains: v and omega before the solve (6 each)
   // the warm starts: each grain's resting contacts of the last step, by partner (an

@@ -302,6 +302,25 @@ void PairBedloadRestitution::friction_contacts(double margin_fraction)
   BEDLOAD::forward_comm(comm, this);
 
   build_friction_adjacency();
+  if (colour_sweeps) build_friction_colours();
+}
+
+// the sweeps' colours: each contact's, ordered by its key; each grain's contacts of each
+// colour, ghosts' from their owners; the colours of any rank
+void PairBedloadRestitution::build_friction_colours()
+{
+  const int nlocal = atom->nlocal;
+  BEDLOAD::build_colour_order(fcontacts, nlocal, nlocal + atom->nghost, fadj, f_colour_count,
+                              [&](int k) {
+                                return finfo[k].key;
+                              });
+  comm_mode = COMM_COLOUR_COUNT;
+  BEDLOAD::forward_comm(comm, this);
+  int here[BEDLOAD::kSolveColours], anywhere[BEDLOAD::kSolveColours];
+  for (int k = 0; k < BEDLOAD::kSolveColours; k++)
+    here[k] = fadj.colour_start[k + 1] > fadj.colour_start[k] ? 1 : 0;
+  MPI_Allreduce(here, anywhere, BEDLOAD::kSolveColours, MPI_INT, MPI_MAX, world);
+  for (int k = 0; k < BEDLOAD::kSolveColours; k++) f_colour_active[k] = anywhere[k] != 0;
 }
 
 // each local grain's contacts in the order of the partners' IDs (the bed's first, by the
@@ -362,6 +381,7 @@ BEDLOAD::SolveBodies PairBedloadRestitution::solve_bodies()
   s.inv_mass = f_inv_mass.data();
   s.inv_inertia = f_inv_inertia.data();
   s.count = solve_count;
+  s.colour_count = f_colour_count.data();
   s.nlocal = atom->nlocal;
   return s;
 }
@@ -373,7 +393,10 @@ void PairBedloadRestitution::friction_targets(bool restitution)
   for (size_t k = 0; k < fcontacts.size(); k++) {
     FrictionContact &c = fcontacts[k];
     FrictionInfo &info = finfo[k];
-    BEDLOAD::set_split_masses(c, s);
+    if (colour_sweeps)
+      BEDLOAD::set_colour_masses(c, s);
+    else
+      BEDLOAD::set_split_masses(c, s);
     const double un = info.u0.dot(c.normal);
     const bool closes = info.gap + dt * un <= 0.0;
     info.impacting = restitution && un < 0.0 && closes && info.e_n * -un >= info.rest;
@@ -424,18 +447,20 @@ int PairBedloadRestitution::friction_solve(double tolerance, bool &converged)
   BEDLOAD::SolveBodies s = solve_bodies();
   double residual = 0.0;
   bool done = true;
-  const int sweeps = BEDLOAD::friction_sweeps(
-      fcontacts, fadj, s, atom->nlocal + atom->nghost, max_iterations, tolerance, sweep_memory,
-      [&] {
-        comm_mode = COMM_VEL_OMEGA;
-        BEDLOAD::forward_comm(comm, this);
-      },
-      [&](double local) {
-        double global = local;
-        MPI_Allreduce(&local, &global, 1, MPI_DOUBLE, MPI_MAX, world);
-        return global;
-      },
-      residual, done);
+  auto exchange = [&] {
+    comm_mode = COMM_VEL_OMEGA;
+    BEDLOAD::forward_comm(comm, this);
+  };
+  auto reduce_max = [&](double local) {
+    double global = local;
+    MPI_Allreduce(&local, &global, 1, MPI_DOUBLE, MPI_MAX, world);
+    return global;
+  };
+  const int sweeps = colour_sweeps
+      ? BEDLOAD::coloured_sweeps(fcontacts, fadj, s, f_colour_active, max_iterations, tolerance,
+                                 exchange, reduce_max, residual, done)
+      : BEDLOAD::friction_sweeps(fcontacts, fadj, s, atom->nlocal + atom->nghost, max_iterations,
+                                 tolerance, sweep_memory, exchange, reduce_max, residual, done);
   converged = converged && done;
   return sweeps;
 }
@@ -506,6 +531,11 @@ int PairBedloadRestitution::friction_positions(double &worst)
     for (int d = 0; d < 3; d++) r[d] = x[c.a][d] + dt * v[c.a][d] - (x[c.b][d] + dt * v[c.b][d]);
     return reach - r.norm();
   };
+  // Jacobi over all contacts: masses split by each grain's contacts of every colour
+  {
+    const BEDLOAD::SolveBodies bodies = solve_bodies();
+    for (FrictionContact &c : fcontacts) BEDLOAD::set_split_masses(c, bodies);
+  }
   // bed contacts: the gap at the start is measured from the grain's position then
   std::vector<double> bed_start(fcontacts.size(), 0.0);
   for (size_t k = 0; k < fcontacts.size(); k++)

@@ -171,7 +171,7 @@ TEST(WaltonLaw, SeedMapping)
 // A small world of spheres for the solve, as the pair keeps them.
 struct World {
   std::vector<Vec3> x, v, w;
-  std::vector<double> inv_mass, inv_inertia, radius, count;
+  std::vector<double> inv_mass, inv_inertia, radius, count, colour_count;
   std::vector<double *> vrows, wrows;
   BEDLOAD::SolveBodies bodies()
   {
@@ -187,6 +187,7 @@ struct World {
     s.inv_mass = inv_mass.data();
     s.inv_inertia = inv_inertia.data();
     s.count = count.data();
+    s.colour_count = colour_count.data();
     s.nlocal = static_cast<int>(v.size());
     return s;
   }
@@ -203,6 +204,14 @@ struct World {
   }
 };
 
+// The sweeps of the solve tests: Jacobi (false) or Gauss-Seidel over colours (true).
+bool g_coloured = false;
+
+class FrictionSolve : public ::testing::TestWithParam<bool> {
+ protected:
+  void SetUp() override { g_coloured = GetParam(); }
+};
+
 // One solve of `contacts` over the world (no ranks: exchange and reduction are no-ops).
 int solve(World &world, std::vector<FrictionContact> &contacts, double tolerance, int cap = 10000)
 {
@@ -211,31 +220,44 @@ int solve(World &world, std::vector<FrictionContact> &contacts, double tolerance
     world.count[c.a] += 1.0;
     if (c.b >= 0) world.count[c.b] += 1.0;
   }
-  BEDLOAD::SolveBodies s = world.bodies();
-  for (FrictionContact &c : contacts) BEDLOAD::set_split_masses(c, s);
   BEDLOAD::SolveAdjacency adj;
-  BEDLOAD::build_solve_adjacency(contacts, s.nlocal, adj, [&](int body, int ci) {
+  const int n = static_cast<int>(world.v.size());
+  BEDLOAD::build_solve_adjacency(contacts, n, adj, [&](int body, int ci) {
     const FrictionContact &c = contacts[ci];
     return c.a == body ? c.b : c.a;
   });
+  BEDLOAD::build_colour_order(contacts, n, n, adj, world.colour_count, [](int ci) {
+    return ci;
+  });
+  BEDLOAD::SolveBodies s = world.bodies();
+  for (FrictionContact &c : contacts) {
+    if (g_coloured)
+      BEDLOAD::set_colour_masses(c, s);
+    else
+      BEDLOAD::set_split_masses(c, s);
+  }
   BEDLOAD::apply_accumulated(contacts, adj, s);
   double residual = 0.0;
   bool converged = false;
+  bool active[BEDLOAD::kSolveColours];
+  for (bool &a : active) a = true;
+  auto exchange = [] {
+  };
+  auto reduce = [](double r) {
+    return r;
+  };
   BEDLOAD::SweepMemory memory;
-  const int sweeps = BEDLOAD::friction_sweeps(
-      contacts, adj, s, s.nlocal, cap, tolerance, memory,
-      [] {
-      },
-      [](double r) {
-        return r;
-      },
-      residual, converged);
+  const int sweeps = g_coloured
+      ? BEDLOAD::coloured_sweeps(contacts, adj, s, active, cap, tolerance, exchange, reduce,
+                                 residual, converged)
+      : BEDLOAD::friction_sweeps(contacts, adj, s, n, cap, tolerance, memory, exchange, reduce,
+                                 residual, converged);
   EXPECT_TRUE(converged);
   return sweeps;
 }
 
 // An isolated contact in the solve, with Walton's targets, is Walton's law exactly.
-TEST(FrictionSolve, IsolatedContactIsWalton)
+TEST_P(FrictionSolve, IsolatedContactIsWalton)
 {
   World world;
   const int a = world.add(Vec3(0.0, 1.0, 0.0), 1.0, 0.5, false);
@@ -270,7 +292,7 @@ TEST(FrictionSolve, IsolatedContactIsWalton)
 // A sphere on an incline (the bed: a partner of infinite mass), fluid forces off: the solve
 // of every step gives the rolling acceleration (5/7) g sin(theta) while
 // tan(theta) <= (7/2) mu, sliding at g (sin - mu cos) above, g sin without friction.
-TEST(FrictionSolve, SphereOnIncline)
+TEST_P(FrictionSolve, SphereOnIncline)
 {
   const double g = 981.0, h = 1e-4, r = 0.25;
   for (const double mu : {0.0, 0.1, 0.4})
@@ -307,7 +329,7 @@ TEST(FrictionSolve, SphereOnIncline)
 
 // A sphere launched sliding (v0, no spin) on a flat bed turns to rolling at (5/7) v0 at
 // t* = 2 v0 / (7 mu g), after 12 v0^2 / (49 mu g) (to one step).
-TEST(FrictionSolve, SlideToRoll)
+TEST_P(FrictionSolve, SlideToRoll)
 {
   const double g = 981.0, h = 1e-5, r = 0.3, mu = 0.3, v0 = 50.0;
   World world;
@@ -339,7 +361,7 @@ TEST(FrictionSolve, SlideToRoll)
 // A grain in the pocket of two fixed grains, tilted below the pocket's angle, and a grain
 // on two grains resting in pockets: positions integrated with the post-contact velocities
 // (Moreau-Jean), no creep over 1e4 steps whatever mu.
-TEST(FrictionSolve, NoCreepInPockets)
+TEST_P(FrictionSolve, NoCreepInPockets)
 {
   const double g = 981.0, h = 1e-4, d = 0.2, r = 0.5 * d, tilt = 10.0 * BEDLOAD::kPi / 180.0;
   const Vec3 gravity = g * Vec3(std::sin(tilt), -std::cos(tilt), 0.0);
@@ -381,7 +403,7 @@ TEST(FrictionSolve, NoCreepInPockets)
 
 // Momentum among mobile grains is conserved by the solve (no fixed partner), and without
 // restitution a solve never gains energy.
-TEST(FrictionSolve, MomentumAndEnergy)
+TEST_P(FrictionSolve, MomentumAndEnergy)
 {
   std::mt19937 random(7);
   std::uniform_real_distribution<double> uniform(-1.0, 1.0);
@@ -425,5 +447,29 @@ TEST(FrictionSolve, MomentumAndEnergy)
       EXPECT_LE(c.impulse_t.norm(), c.mu * c.impulse_n * (1.0 + 1e-12) + 1e-15);
     }
   }
+}
+INSTANTIATE_TEST_SUITE_P(Sweeps, FrictionSolve, ::testing::Values(false, true),
+                         [](const ::testing::TestParamInfo<bool> &info) {
+                           return std::string(info.param ? "colours" : "jacobi");
+                         });
+
+// The colours of the Gauss-Seidel sweeps: a function of the normal's direction alone, all 24
+// reached, and a contact's opposite never in its colour (a grain between two partners on
+// one line, the chain of a stack, has its two contacts in different colours).
+TEST(FrictionColours, CubeMapCells)
+{
+  std::mt19937 random(11);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::vector<int> seen(BEDLOAD::kSolveColours, 0);
+  for (int k = 0; k < 20000; k++) {
+    const Vec3 n = Vec3(normal(random), normal(random), normal(random)).normalized();
+    const int colour = BEDLOAD::normal_colour(n);
+    ASSERT_GE(colour, 0);
+    ASSERT_LT(colour, BEDLOAD::kSolveColours);
+    seen[colour]++;
+    EXPECT_EQ(BEDLOAD::normal_colour(3.0 * n), colour);
+    EXPECT_NE(BEDLOAD::normal_colour(-n), colour);
+  }
+  for (int k = 0; k < BEDLOAD::kSolveColours; k++) EXPECT_GT(seen[k], 0) << "colour " << k;
 }
 }    // namespace

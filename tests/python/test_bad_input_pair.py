@@ -108,6 +108,10 @@ BAD = [
     ("rest-1e400", pair("rest 1e400"), PS + REST + "'1e400'"),
     ("rest-text", pair("rest fast"), PS + REST + "'fast'"),
     ("rest-missing", pair("rest"), PS + "keyword 'rest' needs auto or a speed >= 0"),
+    # sweeps (the walton law's solve)
+    ("sweeps-gauss", pair("sweeps gauss"),
+     PS + "keyword 'sweeps' needs jacobi or colours, got 'gauss'"),
+    ("sweeps-missing", pair("sweeps"), PS + "keyword 'sweeps' needs jacobi or colours"),
     # solve, frozen, unknown
     ("solve-maybe", pair("solve maybe"), PS + "keyword 'solve' needs yes or no, got 'maybe'"),
     ("solve-missing", pair("solve"), PS + "keyword 'solve' needs yes or no"),
@@ -124,7 +128,7 @@ BAD = [
      + [(FLUID, "fix fluid grains bedload/drag fluid 1.0 0.01 drag off addedmass 0")],
      PS + "group 'bed' of keyword 'frozen' no longer exists"),
     ("unknown-keyword", pair("speed 3"), PS + "unknown keyword 'speed' (valid: rounds, "
-     "tolerance, frozen, solve, iterations, rest)"),
+     "tolerance, frozen, solve, iterations, rest, sweeps)"),
     ("keyword-case", pair("Rounds 5"), PS + "unknown keyword 'Rounds'"),
     # -- pair_coeff
     ("e-above-1", coeff("* * 1.2 0.8"), PS + E_P + "'1.2'"),

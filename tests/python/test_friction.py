@@ -165,7 +165,7 @@ def test_slide_to_roll(tmp_path):
     assert x[first] - 5.0 == pytest.approx(12 * v0 ** 2 / (49 * mu * G_EFF), abs=dt * v0)
 
 
-def pocket_scene(mu, bed):
+def pocket_scene(mu, bed, sweeps="jacobi"):
     """A grain in the pocket of two bed grains (bed 'wall': fix bedload/wall's regular bed;
     'frozen': a frozen row of the pair) and, on the frozen row, a grain on two grains in
     pockets; tilted 10 degrees (the pocket's angle is 30)."""
@@ -174,12 +174,12 @@ def pocket_scene(mu, bed):
     if bed == "wall":
         grains = [(2 * D + D / 2, up)]
         bed_lines = f"fix bed all bedload/wall regular plane 0 diameter {D} origin 0 contact walton 0.5 {mu} 0.0"
-        pair_extra = ""
+        pair_extra = "" if sweeps == "jacobi" else f" sweeps {sweeps}"
         group = "all"
     else:
         grains = [(k * D, 0.0) for k in range(3)] + [(D / 2, up), (1.5 * D, up), (D, 2 * up)]
         bed_lines = ""
-        pair_extra = " frozen row"
+        pair_extra = " frozen row" + ("" if sweeps == "jacobi" else f" sweeps {sweeps}")
         group = "mobile"
     create = "\n".join(f"create_atoms 1 single {x!r} {y!r} 0" for x, y in grains)
     groups = ("group row id 1 2 3\ngroup mobile subtract all row" if bed == "frozen" else "")
@@ -206,10 +206,11 @@ def positions(out, label):
     return {k: float(v) for k, v in (w.split("=") for w in line.split()[1:])}
 
 
+@pytest.mark.parametrize("sweeps", ["jacobi", "colours"])
 @pytest.mark.parametrize("bed", ["wall", "frozen"])
 @pytest.mark.parametrize("mu", [0.0, 0.4])
-def test_no_creep_in_pockets(tmp_path, mu, bed):
-    out = run_script(tmp_path, pocket_scene(mu, bed)).stdout
+def test_no_creep_in_pockets(tmp_path, mu, bed, sweeps):
+    out = run_script(tmp_path, pocket_scene(mu, bed, sweeps)).stdout
     start, end = positions(out, "START"), positions(out, "END")
     moved = max(abs(end[k] - start[k]) for k in start)
     assert moved < CREEP_FRACTION * D, (moved, start, end)
@@ -270,7 +271,7 @@ write_dump all custom final.dump id omegax omegay omegaz modify format float %.1
                                atol=IMPACT_ATOL * scale * ma)
 
 
-def pour_scene(steps):
+def pour_scene(steps, sweeps="jacobi"):
     """Grains poured from a narrow lattice onto a frozen rough bottom in a closed box (no
     periodic boundaries: shrink-wrapped, so grains that roll off the bottom stay in it), mu =
     0.4, in still water. Every grain is created by itself, so
@@ -287,7 +288,7 @@ set type 2 diameter {D}
 set type * density {SIGMA}
 group bottom type 2
 group grains type 1
-pair_style bedload/restitution frozen bottom
+pair_style bedload/restitution frozen bottom sweeps {sweeps}
 pair_coeff * * walton 0.5 0.4 0.0
 fix drag grains bedload/drag fluid 1.0 0.01 drag linear 0.4 24 addedmass 0.5 weight {G} 0 -1 0
 timestep 5e-4
@@ -296,10 +297,12 @@ write_dump grains custom final.dump id x y z vx vy vz omegax omegay omegaz modif
 """
 
 
-@pytest.mark.parametrize("nprocs", [2, 4])
-def test_pour_same_on_any_rank_count(tmp_path, nprocs):
-    """The same pour gives bitwise the same state on 1 and on several ranks."""
-    text = pour_scene(400)
+@pytest.mark.parametrize("nprocs, sweeps", [(2, "jacobi"), (4, "jacobi"), (2, "colours"),
+                                            (4, "colours")])
+def test_pour_same_on_any_rank_count(tmp_path, nprocs, sweeps):
+    """The same pour gives bitwise the same state on 1 and on several ranks, with either
+    kind of sweeps."""
+    text = pour_scene(400, sweeps)
     one = tmp_path / "one"
     many = tmp_path / "many"
     one.mkdir()
