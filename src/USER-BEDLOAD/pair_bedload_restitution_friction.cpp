@@ -531,8 +531,9 @@ int PairBedloadRestitution::friction_positions(double &worst)
     for (int d = 0; d < 3; d++) r[d] = x[c.a][d] + dt * v[c.a][d] - (x[c.b][d] + dt * v[c.b][d]);
     return reach - r.norm();
   };
-  // Jacobi over all contacts: masses split by each grain's contacts of every colour
-  {
+  // the pushes are Jacobi over all contacts: after coloured sweeps, whose masses were split
+  // by the colour counts, the masses split by each grain's count of all its contacts
+  if (colour_sweeps) {
     const BEDLOAD::SolveBodies bodies = solve_bodies();
     for (FrictionContact &c : fcontacts) BEDLOAD::set_split_masses(c, bodies);
   }
