@@ -797,6 +797,7 @@ void PairBedloadRestitution::compute(int eflag, int vflag)
   // what the rounds leave (resting contacts, or all that is left when they ran out) is
   // solved together
   for (double &value : solve_out) value = 0.0;
+  exit_residual = 0.0;
   if (solve_enabled && (exhausted || rest_any > 0)) contact_solve(step_collisions);
 
   total_collisions += step_collisions;
@@ -814,6 +815,7 @@ void PairBedloadRestitution::compute(int eflag, int vflag)
   pvector[OUT_UNCONVERGED] = root ? total_unconverged : 0.0;
   pvector[OUT_FALLBACKS] = root ? total_fallbacks : 0.0;
   pvector[OUT_SOLVED] = solve_out[4];
+  pvector[OUT_RESIDUAL] = root ? exit_residual : 0.0;
   if (update->ntimestep == update->laststep) warn_missed(true);
 }
 
@@ -1127,6 +1129,7 @@ int PairBedloadRestitution::velocity_iterations(double velocity_tolerance, bool 
         if (solve_count[i] > 0.0) bed->hold_on_bed(i);
     comm_mode = COMM_VEL;
     BEDLOAD::forward_comm(comm, this);
+    exit_residual = global;
     if (global <= velocity_tolerance) return it;
   }
   converged = false;

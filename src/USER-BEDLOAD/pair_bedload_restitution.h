@@ -27,6 +27,7 @@ PairStyle(bedload/restitution,PairBedloadRestitution);
 #include <cstdint>
 #include <string>
 #include <unordered_map>
+#include <unordered_set>
 #include <vector>
 
 namespace LAMMPS_NS {
@@ -83,6 +84,7 @@ class PairBedloadRestitution : public Pair {
     OUT_UNCONVERGED,
     OUT_FALLBACKS,
     OUT_SOLVED,
+    OUT_RESIDUAL,
     NOUT
   };
 
@@ -148,6 +150,9 @@ class PairBedloadRestitution : public Pair {
   double *solve_count;                 // contacts per grain (local + ghost, for mass splitting)
   double *v_before;                    // local grains: velocity before the solve (3 per grain)
   double *contact_start;               // local grains: earliest tau of their contacts
+  // the last velocity sweep's largest change at a contact (velocity), all ranks: the
+  // residual at exit of the step's last solve
+  double exit_residual = 0.0;
   double solve_out[5];    // last step: contacts, velocity and position iterations, worst
                           // overlap (fraction of r_i + r_j), collisions resolved in the solve
   double run_missed;      // steps of this run that left an overlap above the tolerance
@@ -181,6 +186,7 @@ class PairBedloadRestitution : public Pair {
   void build_friction_colours();
   BEDLOAD::SolveBodies solve_bodies();
   void check_frictional();
+  std::unordered_set<std::uint64_t> f_known_pairs;    // add_overlapping_pairs' keys
   std::vector<BEDLOAD::FrictionContact> fcontacts;
   struct FrictionInfo {    // what the solve's contacts do not hold themselves
     std::uint64_t key;     // warm starts: the pair's atom IDs (or the grain's and bed's)

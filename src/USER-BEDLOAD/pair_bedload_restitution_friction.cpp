@@ -46,6 +46,8 @@ constexpr double kImpactTolerance = 1e-6;
 // grain in water at dt = 1e-3 s, 3e-7 d); at 1e-6 resting grains wandered by 1e-6 d
 constexpr double kRestTolerance = 3e-8;
 constexpr double kEnergyRoundOff = 1e-12;
+// the position phase's passes at most, whatever the velocity phase's budget
+constexpr int kMaxPositionPasses = 1000;
 // bed contacts of one grain at most: bed grains, and the side walls
 constexpr int kMaxBedNear = 6;
 // post-stabilisation pushes overlaps above the tolerance back to this fraction of it
@@ -92,6 +94,7 @@ void PairBedloadRestitution::check_frictional()
 
 void PairBedloadRestitution::friction_step()
 {
+  exit_residual = 0.0;
   grow_work();
   const int nlocal = atom->nlocal;
   const int nall = nlocal + atom->nghost;
@@ -188,6 +191,7 @@ void PairBedloadRestitution::friction_step()
   pvector[OUT_UNCONVERGED] = root ? total_unconverged : 0.0;
   pvector[OUT_FALLBACKS] = root ? total_fallbacks : 0.0;
   pvector[OUT_SOLVED] = impacts;
+  pvector[OUT_RESIDUAL] = root ? exit_residual : 0.0;
   if (update->ntimestep == update->laststep) warn_missed(true);
 }
 
@@ -462,6 +466,7 @@ int PairBedloadRestitution::friction_solve(double tolerance, bool &converged)
       : BEDLOAD::friction_sweeps(fcontacts, fadj, s, atom->nlocal + atom->nghost, max_iterations,
                                  tolerance, sweep_memory, exchange, reduce_max, residual, done);
   converged = converged && done;
+  exit_residual = residual;
   return sweeps;
 }
 
@@ -553,6 +558,9 @@ int PairBedloadRestitution::friction_positions(double &worst)
         Vec3(xa[0] + dt * va[0], xa[1] + dt * va[1], xa[2] + dt * va[2]).dot(c.normal);
     return -(finfo[k].gap + along - bed_start[k]);
   };
+  // the sweep budget (keyword iterations) bounds the velocity phase; the pushes go on to
+  // the overlap tolerance, so that a small budget still keeps the grains apart
+  const int position_cap = std::max(max_iterations, kMaxPositionPasses);
   int passes = 0;
   for (int scan = 0;; scan++) {
     // pairs the post-contact velocities bring into overlap that were not contacts of the
@@ -576,7 +584,7 @@ int PairBedloadRestitution::friction_positions(double &worst)
           c.step = (c.normal_mass * (overlap - pushed_to * reach)) * c.normal;
       }
       MPI_Allreduce(&local_worst, &worst, 1, MPI_DOUBLE, MPI_MAX, world);
-      if (worst <= allowed * (1.0 + 1e-9) || passes >= max_iterations) break;
+      if (worst <= allowed * (1.0 + 1e-9) || passes >= position_cap) break;
       // displacements: inverse mass times the pushes, in the adjacency's order
       for (int i = 0; i < nlocal; i++) {
         const int first = fadj.start[i], last = fadj.start[i + 1];
@@ -597,7 +605,7 @@ int PairBedloadRestitution::friction_positions(double &worst)
       passes++;
     }
     // done when the last scan found nothing to push, or the caps
-    if (passes == scanned || scan + 1 >= kPushScans || passes >= max_iterations) return passes;
+    if (passes == scanned || scan + 1 >= kPushScans || passes >= position_cap) return passes;
   }
 }
 
@@ -616,9 +624,11 @@ bool PairBedloadRestitution::add_overlapping_pairs(double allowed)
   const tagint *tag = atom->tag;
   const int nlocal = atom->nlocal;
   const double dt = update->dt;
-  std::unordered_set<std::uint64_t> known;
-  for (size_t k = 0; k < fcontacts.size(); k++)
-    if (fcontacts[k].b >= 0) known.insert(finfo[k].key);
+  // the keys of the step's grain-grain contacts, gathered once the first overlapping pair
+  // is found (most steps have none); the set is kept, so its buckets are not reallocated
+  std::unordered_set<std::uint64_t> &known = f_known_pairs;
+  bool gathered = false;
+  const size_t contacts_before = fcontacts.size();
   int added = 0;
   const int inum = list->inum;
   for (int ii = 0; ii < inum; ii++) {
@@ -633,6 +643,12 @@ bool PairBedloadRestitution::add_overlapping_pairs(double allowed)
       const double distance = r.norm();
       if (distance >= reach * (1.0 - allowed) || distance <= 0.0) continue;
       const std::uint64_t key = pair_key(tag[a], tag[b]);
+      if (!gathered) {
+        known.clear();
+        for (size_t k = 0; k < contacts_before; k++)
+          if (fcontacts[k].b >= 0) known.insert(finfo[k].key);
+        gathered = true;
+      }
       if (known.count(key)) continue;
       FrictionContact c;
       c.a = a;

@@ -380,3 +380,47 @@ write_data after.data pair ij
     slope = np.polyfit(t[1:], vx[1:], 1)[0]
     assert slope == pytest.approx(5.0 / 7.0 * G_EFF * math.sin(theta), rel=SLOPE_RTOL)
     assert "1 1 walton 0.5 0.4 0" in (tmp_path / "after.data").read_text()
+
+
+def solve_outputs(out):
+    """The thermo rows of a run with thermo_style custom step c_p[7] c_p[9] c_p[10] c_p[11]
+    c_p[14] (sweeps, overlap, missed, at the budget, residual at exit)."""
+    rows = []
+    for line in out.splitlines():
+        words = line.split()
+        if len(words) == 6:
+            try:
+                rows.append([float(w) for w in words])
+            except ValueError:
+                pass
+    return np.array(rows)
+
+
+@pytest.mark.parametrize("sweeps", ["jacobi", "colours"])
+def test_sweep_budget(tmp_path, sweeps):
+    """A small budget (iterations 3) on the pour: every solve with resting contacts stops at
+    the budget, the residual at exit (c_ID[14]) says by how much, and the position phase
+    still keeps every overlap within the tolerance. With the default budget (1000) fewer
+    solves stop there, and those that do not end within the solve's tolerance (1e-6 of the
+    fastest approach or 3e-8 of g' dt and the approach speeds: here below 1e-4 cm/s)."""
+    monitor = """compute p all pair bedload/restitution
+thermo_style custom step c_p[7] c_p[9] c_p[10] c_p[11] c_p[14]
+thermo_modify format float %.10g
+thermo 1
+run"""
+    text = pour_scene(300, sweeps).replace("run", monitor, 1)
+    budget = solve_outputs(run_script(tmp_path, text.replace(
+        f"sweeps {sweeps}", f"sweeps {sweeps} iterations 3")).stdout)
+    full = solve_outputs(run_script(tmp_path, text).stdout)
+    assert len(budget) == len(full) == 301
+    step, sweeps_run, overlap, missed, capped, residual = budget.T
+    assert sweeps_run.max() == 3
+    assert capped[-1] >= 50                                # many solves at the budget
+    capped_budget = capped[-1]
+    assert residual[sweeps_run == 3].max() > 1e-4          # and it shows
+    assert missed[-1] == 0 and overlap.max() <= 0.01 * (1 + 1e-9)
+    step, sweeps_run, overlap, missed, capped, residual = full.T
+    converged = sweeps_run < 1000
+    assert capped[-1] == np.count_nonzero(~converged) < capped_budget
+    assert sweeps_run.max() > 3
+    assert 0.0 < residual[converged].max() <= 1e-4
