@@ -77,9 +77,25 @@ def main():
     parser.add_argument("--steps", type=int, default=1500, help="hard-contact steps (1e-3 s)")
     parser.add_argument("--sweeps", default="colours", choices=("colours", "jacobi"))
     parser.add_argument("--out", default=str(REPO / "bench" / "results" / "dense_landing"))
+    parser.add_argument("--analyse", action="store_true",
+                        help="no runs: the final states again from the dumps of --out's "
+                             "dense_landing.json, and the tables")
     args = parser.parse_args()
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
+    if args.analyse:
+        results = json.loads((out / "dense_landing.json").read_text())
+        soft = {}
+        for r in results:
+            r.update(final_state(r["out"]))
+            if "cost_ratio" not in r:
+                soft[(r["mu"], r["seed"])] = r
+            else:
+                reference = soft[(r["mu"], r["seed"])]
+                r.update(solid_fraction_change=r["solid_fraction"] / reference["solid_fraction"]
+                         - 1.0, height_change=r["height"] / reference["height"] - 1.0)
+        write_tables(out, results)
+        return
     simulated = args.steps * HARD_STEP
     results = []
     for mu in args.mu:
@@ -106,6 +122,10 @@ def main():
                       f"{hard['height_change']:+.2%}, sweeps {hard['vsweeps']:.1f} + "
                       f"{hard['psweeps']:.1f}", flush=True)
                 (out / "dense_landing.json").write_text(json.dumps(results, indent=1))
+    write_tables(out, results)
+
+
+def write_tables(out, results):
     lines = ["| mu | seed | model | CPU s per simulated s | cost / soft | contacts per grain | "
              "sweeps (velocity + position) | solves at the budget | largest overlap | "
              "solid fraction | height (d) |", "|---|---|---|---|---|---|---|---|---|---|---|"]
@@ -116,7 +136,10 @@ def main():
             + (f"{r['cost_ratio']:.3f} | {r['contacts'] / 3240:.2f} | "
                f"{r['vsweeps']:.1f} + {r['psweeps']:.1f} | "
                f"{r['unconverged'] / r['steps']:.0%} | " if hard else "1 | | | | ")
-            + f"{r['overlap']:.4f} | {r['solid_fraction']:.4f} | {r['height'] / DIAMETER:.2f} |")
+            + f"{r['overlap']:.4f} | {r['solid_fraction']:.4f}"
+            + (f" ({r['solid_fraction_change']:+.2%})" if hard else "")
+            + f" | {r['height'] / DIAMETER:.3f}"
+            + (f" ({r['height_change']:+.2%})" if hard else "") + " |")
     text = "\n".join(lines)
     (out / "dense_landing.md").write_text(text + "\n")
     (out / "dense_landing.json").write_text(json.dumps(results, indent=1))

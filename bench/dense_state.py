@@ -30,11 +30,12 @@ def solid_fraction_profile(y, r, area, y_low, y_high, slab):
     return 0.5 * (edges[1:] + edges[:-1]), volume / (area * slab)
 
 
-def bed_state(x, y, z, diameter, box, floor=0.0, slab_fraction=0.1):
+def bed_state(x, y, z, diameter, box, floor=0.0, slab_fraction=0.02):
     """The bed's bulk solid fraction, height and profile; box is ((xlo, xhi), (ylo, yhi),
     (zlo, zhi)), periodic in x and z. Bulk: the mean phi from one diameter above the floor
-    to 1.5 diameters below the height; the height: the highest level where phi is still
-    half the bulk value (found twice, the second time with the bulk from the first)."""
+    to 1.5 diameters below the height; the height: the highest level where phi falls
+    through half the bulk value, interpolated linearly between slab centres (found twice,
+    the second time with the bulk from the first)."""
     r = 0.5 * diameter
     area = (box[0][1] - box[0][0]) * (box[2][1] - box[2][0])
     centres, phi = solid_fraction_profile(np.asarray(y), r, area, floor, float(np.max(y)) + r,
@@ -45,8 +46,13 @@ def bed_state(x, y, z, diameter, box, floor=0.0, slab_fraction=0.1):
     for _ in range(2):
         inside = (centres >= low) & (centres <= high)
         bulk = float(phi[inside].mean()) if inside.any() else float(phi.max())
-        above = np.nonzero(phi >= 0.5 * bulk)[0]
-        height = float(centres[above[-1]] + 0.5 * slab_fraction * diameter)
+        above = np.nonzero(phi >= 0.5 * bulk)[0][-1]
+        height = float(centres[-1])
+        if above + 1 < len(phi):
+            # phi falls from above half the bulk at `above` to below it at the next slab
+            p0, p1 = phi[above], phi[above + 1]
+            height = float(centres[above] + (p0 - 0.5 * bulk) / (p0 - p1) *
+                           (centres[above + 1] - centres[above]))
         high = height - 1.5 * diameter
     return {"solid_fraction": bulk, "height": height - floor, "overlap": worst_overlap(
         np.column_stack([x, y, z]), diameter, box)}

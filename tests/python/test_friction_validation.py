@@ -1,7 +1,8 @@
 """Frictional grains in numbers (issue 24), the long runs, marked validation
 (`./bedload.sh validate`): a heap of 5004 grains poured onto a fixed rough bottom stands at
-its angle of repose with mu = 0.4 and spreads flat with mu = 0; a 10-layer bed of 4693
-grains on a fixed rough bottom stays at rest. Ten to twenty minutes each on 2 ranks."""
+its angle of repose with mu = 0.4; with mu = 0 it spreads to the flank and the radius of
+the same pour with LAMMPS's pair granular; a 10-layer bed of 4693 grains on a fixed rough
+bottom stays at rest. Ten to twenty minutes each on 2 ranks."""
 
 import math
 
@@ -16,7 +17,12 @@ pytestmark = [pytest.mark.validation, pytest.mark.timeout(3600)]
 
 D = 0.5
 REPOSE_DEGREES = (20.0, 26.0)    # spheres with mu = 0.4, no rolling resistance (20-24 measured)
-FLAT_DEGREES = 8.0               # the mu = 0 heap spreads: its flanks stay below this
+# the mu = 0 heap against pair granular's (both about 11 degrees and 24.5 d from 3 s on:
+# frictionless spheres jam on the rough bottom, doc/performance.md)
+SOFT_DEGREES = 1.5               # flank angle, mean over 3-5 s, from the soft run's
+SOFT_RADIUS_RTOL = 0.03          # heap radius at 5 s
+FLAT_DEGREES = 15.0              # and well below the mu = 0.4 heap's
+SOFT_STEP = 2.7e-5               # s: pair granular at the rigid-limit stiffness
 KE_FRACTION = 1e-8               # kinetic energy at the end over its peak
 CREEP_FRACTION = 1e-6            # largest displacement over the last steps, fraction of d
 OVERLAP = 0.01                   # pair bedload/restitution's tolerance (fraction of r_i + r_j)
@@ -117,9 +123,59 @@ def unwrapped(frame):
     return np.column_stack([frame[c] for c in ("xu", "yu", "zu")])
 
 
-@pytest.mark.parametrize("mu, steps", [(0.4, 5000), (0.0, 3000)])
-def test_heap(tmp_path, mu, steps):
-    """mu = 0.4: the heap stands at its angle of repose and rests; mu = 0: it spreads."""
+def soft_heap(steps_hard):
+    """The mu = 0 pour with LAMMPS's pair granular (hooke at K_n = 1e4 P_max d, damping for
+    e_n = 0.5, frictionless) at 2.7e-5 s, the bottom's grains not integrated, dumps every
+    simulated second as the hard run's."""
+    per_second = round(1.0 / SOFT_STEP)
+    text = HEAP.format(count=5004, mu=0.0, steps=steps_hard)
+    for old, new in (
+            ("pair_style bedload/restitution frozen bottom\npair_coeff * * walton 0.5 0.0 0.0\n",
+             "pair_style granular\npair_coeff * * hooke 2.35e7 609 tangential linear_history "
+             "1.175e7 0.0 0.0 damping velocity\nneigh_modify exclude type 2 2\n"),
+            ("compute p all pair bedload/restitution\n", ""),
+            ("c_p[6] c_p[7] c_p[11] c_p[12] c_p[9] c_ke", "c_ke"),
+            ("thermo 50", f"thermo {per_second // 20}"),
+            ("timestep 1e-3", f"timestep {SOFT_STEP}"),
+            ("custom 1000 heap", f"custom {per_second} heap"),
+            (f"run {steps_hard}", f"run {per_second * steps_hard // 1000}")):
+        assert old in text
+        text = text.replace(old, new)
+    return text, per_second
+
+
+def test_frictionless_heap_as_soft_contact(tmp_path):
+    """mu = 0: the heap spreads to the soft-contact heap's flank and radius (5 s, the walton
+    law at a budget of 20 sweeps a step over the colours)."""
+    hard, soft = tmp_path / "hard", tmp_path / "soft"
+    hard.mkdir()
+    soft.mkdir()
+    steps = 5000
+    text = HEAP.format(count=5004, mu=0.0, steps=steps).replace(
+        "frozen bottom\n", "frozen bottom sweeps colours iterations 20\n")
+    (hard / "in.heap").write_text(text)
+    out = runner.run("lmp_bedload", hard / "in.heap", nprocs=2, timeout=3600).stdout
+    names, rows = thermo(out)
+    text, per_second = soft_heap(steps)
+    (soft / "in.heap").write_text(text)
+    runner.run("lmp_bedload", soft / "in.heap", nprocs=2, timeout=3600)
+    angles = {}
+    for name, folder, every in (("hard", hard, 1000), ("soft", soft, per_second)):
+        found = [repose_angle(*(DumpFile(folder / f"heap.{every * k}.dump")[-1][c]
+                                for c in ("x", "y", "z"))) for k in (3, 4, 5)]
+        angles[name] = (np.mean([a for a, _ in found]), found[-1][1])
+    print(f"mu 0 heap, flank over 3-5 s and radius at 5 s: hard {angles['hard'][0]:.2f} deg "
+          f"{angles['hard'][1] / D:.2f} d, soft {angles['soft'][0]:.2f} deg "
+          f"{angles['soft'][1] / D:.2f} d")
+    assert abs(angles["hard"][0] - angles["soft"][0]) < SOFT_DEGREES
+    assert abs(angles["hard"][1] / angles["soft"][1] - 1.0) < SOFT_RADIUS_RTOL
+    assert angles["hard"][0] < FLAT_DEGREES
+    assert rows[:, names.index("c_p[9]")].max() <= OVERLAP * (1 + 1e-9)
+
+
+def test_heap(tmp_path):
+    """mu = 0.4: the heap stands at its angle of repose and rests."""
+    mu, steps = 0.4, 5000
     out = run_heap(tmp_path, mu, steps)
     names, rows = thermo(out)
     ke = rows[:, names.index("c_ke")]
@@ -129,14 +185,11 @@ def test_heap(tmp_path, mu, steps):
     angle, radius = repose_angle(x, y, z)
     print(f"mu {mu}: angle {angle:.2f} deg, radius {radius / D:.1f} d, KE end/peak "
           f"{ke[-1] / ke.max():.3g}, worst overlap {rows[:, names.index('c_p[9]')].max():.4f}")
-    if mu > 0.0:
-        assert REPOSE_DEGREES[0] <= angle <= REPOSE_DEGREES[1]
-        assert ke[-1] < KE_FRACTION * ke.max()
-        moved = np.max(np.abs(positions(final) - positions(before)))
-        print(f"moved in the last second: {moved / D:.3g} d")
-        assert moved < CREEP_FRACTION * D
-    else:
-        assert angle < FLAT_DEGREES
+    assert REPOSE_DEGREES[0] <= angle <= REPOSE_DEGREES[1]
+    assert ke[-1] < KE_FRACTION * ke.max()
+    moved = np.max(np.abs(positions(final) - positions(before)))
+    print(f"moved in the last second: {moved / D:.3g} d")
+    assert moved < CREEP_FRACTION * D
     assert rows[:, names.index("c_p[9]")].max() <= OVERLAP * (1 + 1e-9)
 
 
