@@ -19,16 +19,14 @@ Usage: PYTHONPATH=python /usr/bin/python3 bench/dense_landing.py [--mu 0 0.4]
 import argparse
 import json
 import re
-import sys
 import time
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(REPO / "bench"))
 
 from bedload import runner  # noqa: E402
 from bedload.readers import DumpFile  # noqa: E402
-from dense_state import bed_state  # noqa: E402
+from dense_state import bed_state  # noqa: E402  (bench/, the script's own folder)
 
 HARD = REPO / "bench" / "in.dense_landing"
 SOFT = REPO / "bench" / "in.dense_landing_soft"
