@@ -6,8 +6,8 @@ prescribed log-law flow with pair bedload/restitution's walton law at 1e-3 s
 (bench/in.bed10_soft, 2.7e-5 s), one run after the other in one invocation, one rank each.
 
 For each run: LAMMPS's loop time (wall clock) per simulated second and its ratio to the
-soft run's, the mean sweeps per step, and the statistics: the transport rate per unit
-width q_s = (pi d^3 / 6) sum(u_x) / (L_x L_z) averaged over the second half of the run,
+soft run's, the mean sweeps per step, and the statistics: the transport rate per unit width
+q_s = (pi d^3 / 6) sum(u_x) / (L_x L_z) averaged over the second half of the run,
 with its standard error from 10 blocks, and the kinetic energy at the end.
 
 Usage: PYTHONPATH=python /usr/bin/python3 bench/bed10.py [--ustar 9.0] [--iterations 10 20]
@@ -25,7 +25,7 @@ import numpy as np
 REPO = Path(__file__).resolve().parents[1]
 
 from bedload import runner  # noqa: E402
-from bedload.readers import read_data  # noqa: E402
+from bedload.readers import DumpFile  # noqa: E402
 from dense_state import bed_state  # noqa: E402  (bench/, the script's own folder)
 
 SETTLE = REPO / "bench" / "in.bed10_settle"
@@ -37,7 +37,6 @@ CELL_AREA = 10.0 * 10.0                 # cm^2, L_x L_z
 GRAIN_VOLUME = math.pi * DIAMETER ** 3 / 6
 BLOCKS = 10
 LOOP = re.compile(r"^Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps", re.M)
-MEAN = re.compile(r"^MEAN contacts (\S+) vsweeps (\S+) psweeps (\S+)", re.M)
 END = re.compile(r"^END unconverged (\S+) missed (\S+)", re.M)
 
 
@@ -74,9 +73,12 @@ def run(script, folder, variables, simulated):
               "cpu_per_simulated_s": loop / simulated, "transport_rate": float(means.mean()),
               "transport_rate_error": float(means.std(ddof=1) / math.sqrt(BLOCKS)),
               "kinetic_energy_end": float(rows[-1, names.index("c_ke")])}
-    mean, end = MEAN.search(text), END.search(text)
-    if mean:
-        result.update(contacts=float(mean[1]), vsweeps=float(mean[2]), psweeps=float(mean[3]))
+    if "c_p[7]" in names:
+        # means over the thermo rows (every step), the first row (the setup) left out
+        for key, column in (("contacts", "c_p[6]"), ("vsweeps", "c_p[7]"),
+                            ("psweeps", "c_p[8]"), ("residual", "c_p[14]")):
+            result[key] = float(rows[1:, names.index(column)].mean())
+    end = END.search(text)
     if end:
         result.update(unconverged=float(end[1]), missed=float(end[2]))
     return result
@@ -94,12 +96,14 @@ def main():
     args = parser.parse_args()
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    data = out / "bed10.data"
-    runner.run("lmp_bedload", SETTLE, variables={"steps": args.settle_steps, "data": data},
-               timeout=7200, extra_args=("-log", str(out / "settle.log"), "-screen", "none"))
-    settled = read_data(data)
-    grains = settled.atoms["type"] == 1
-    x, y, z = (settled.atoms[c][grains] for c in ("x", "y", "z"))
+    restart = out / "bed10.restart"
+    runner.run("lmp_bedload", SETTLE, timeout=7200,
+               variables={"steps": args.settle_steps, "restart": restart,
+                          "dump": out / "settled.dump"},
+               extra_args=("-log", str(out / "settle.log"), "-screen", "none"))
+    settled = DumpFile(out / "settled.dump")[-1]
+    grains = settled["type"] == 1
+    x, y, z = (settled[c][grains] for c in ("x", "y", "z"))
     box = tuple(tuple(row) for row in settled.box)
     state = bed_state(x, y, z, DIAMETER, box, floor=DIAMETER)
     # the log law's zero level half a diameter below the surface (phi at half the bulk)
@@ -109,7 +113,7 @@ def main():
     results = {"settled": dict(state, datum=datum), "runs": []}
     for phase, ustar, simulated in (("rest", 0.0, args.rest_time),
                                     ("flow", args.ustar, args.flow_time)):
-        common = {"ustar": ustar, "datum": datum, "ks": DIAMETER, "data": data}
+        common = {"ustar": ustar, "datum": datum, "ks": DIAMETER, "restart": restart}
         soft = run(SOFT, out / f"{phase}_soft",
                    dict(common, steps=round(simulated / SOFT_STEP)), simulated)
         soft.update(phase=phase, label="pair granular")

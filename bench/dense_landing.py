@@ -12,7 +12,7 @@ The hard-contact runs go through the sweep budgets of --iterations (pair keyword
 iterations); the ratios are to the soft run of the same mu and seed.
 
 Usage: PYTHONPATH=python /usr/bin/python3 bench/dense_landing.py [--mu 0 0.4]
-       [--iterations 10 20 50] [--seeds 482748] [--steps 1500] [--sweeps colours]
+       [--iterations 10 20 50] [--seeds 482748] [--steps 1500] [--dt 1e-3] [--sweeps colours]
        [--out bench/results/dense_landing]
 """
 
@@ -72,7 +72,8 @@ def main():
     parser.add_argument("--iterations", type=int, nargs="+", default=[10, 20, 50],
                         help="sweep budgets of the hard-contact runs (pair keyword)")
     parser.add_argument("--seeds", type=int, nargs="+", default=[482748])
-    parser.add_argument("--steps", type=int, default=1500, help="hard-contact steps (1e-3 s)")
+    parser.add_argument("--steps", type=int, default=1500, help="hard-contact steps")
+    parser.add_argument("--dt", type=float, default=HARD_STEP, help="hard-contact step (s)")
     parser.add_argument("--sweeps", default="colours", choices=("colours", "jacobi"))
     parser.add_argument("--out", default=str(REPO / "bench" / "results" / "dense_landing"))
     parser.add_argument("--analyse", action="store_true",
@@ -94,7 +95,7 @@ def main():
                          - 1.0, height_change=r["height"] / reference["height"] - 1.0)
         write_tables(out, results)
         return
-    simulated = args.steps * HARD_STEP
+    simulated = args.steps * args.dt
     results = []
     for mu in args.mu:
         for seed in args.seeds:
@@ -107,9 +108,10 @@ def main():
                   f"{soft['height'] / DIAMETER:.2f} d", flush=True)
             for budget in args.iterations:
                 hard = run(HARD, out / f"hard_mu{mu:g}_it{budget}_{seed}",
-                           {"mu": mu, "seed": seed, "steps": args.steps,
+                           {"mu": mu, "seed": seed, "steps": args.steps, "dt": args.dt,
                             "iterations": budget, "sweeps": args.sweeps})
-                hard.update(label=f"walton, iterations {budget}",
+                step = "" if args.dt == HARD_STEP else f", dt {args.dt:g} s"
+                hard.update(label=f"walton, iterations {budget}{step}",
                             cpu_per_simulated_s=hard["loop_s"] / simulated,
                             cost_ratio=hard["loop_s"] / soft["loop_s"],
                             solid_fraction_change=hard["solid_fraction"] / soft["solid_fraction"]

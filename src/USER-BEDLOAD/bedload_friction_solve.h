@@ -385,8 +385,8 @@ int friction_sweeps(std::vector<FrictionContact> &contacts, const SolveAdjacency
 // Projected Gauss-Seidel sweeps over the colours until no contact's update changes its
 // velocity by more than `tolerance` (velocity) or `max_sweeps`. Within a colour every
 // contact is updated from the velocities before it (Jacobi, masses split by the colour
-// counts), then the steps are applied in by_colour order and exchange() brings ghosts' v
-// and omega up to date; `active`[k] (the same on every rank) skips colours no rank has.
+// counts), then the steps are applied in by_colour order and exchange(k) brings the v and
+// omega of the ghosts that colour k changed up to date (the caller may bring all); `active`[k] (the same on every rank) skips colours no rank has.
 // reduce_max(x) returns the largest x over all ranks. Returns the sweeps run; `residual`
 // gets the last sweep's largest change, converged false when the cap came first.
 template <class Exchange, class ReduceMax>
@@ -405,7 +405,7 @@ int coloured_sweeps(std::vector<FrictionContact> &contacts, const SolveAdjacency
         worst = std::max(worst, friction_update(c, solve_contact_velocity(c, s)));
       }
       for (int e = first; e < last; e++) apply_contact_step(contacts[adj.by_colour[e]], s);
-      exchange();
+      exchange(k);
     }
     residual = reduce_max(worst);
     if (residual <= tolerance) return sweep;

@@ -184,6 +184,8 @@ class PairBedloadRestitution : public Pair {
   bool add_overlapping_pairs(double allowed);
   void build_friction_adjacency();
   void build_friction_colours();
+  void store_in_colour_order();
+  void build_refresh_lists();
   BEDLOAD::SolveBodies solve_bodies();
   void check_frictional();
   std::unordered_set<std::uint64_t> f_known_pairs;    // add_overlapping_pairs' keys
@@ -197,6 +199,13 @@ class PairBedloadRestitution : public Pair {
     bool impacting;
   };
   std::vector<FrictionInfo> finfo;
+  // store_in_colour_order's work: the contacts in their new order
+  std::vector<BEDLOAD::FrictionContact> f_sorted_contacts;
+  std::vector<FrictionInfo> f_sorted_info;
+  // build_refresh_lists: per colour, (ghost, owner) pairs to copy after it (one rank only)
+  bool f_refresh_local = false;
+  std::vector<int> f_refresh_start, f_refresh;
+  std::vector<char> f_in_contact;
   BEDLOAD::SolveAdjacency fadj;
   BEDLOAD::SweepMemory sweep_memory;
   // each grain's contacts of each colour (local and ghosts), the colours any rank has

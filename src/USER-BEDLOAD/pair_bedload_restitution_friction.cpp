@@ -305,8 +305,29 @@ void PairBedloadRestitution::friction_contacts(double margin_fraction)
   comm_mode = COMM_COUNT;
   BEDLOAD::forward_comm(comm, this);
 
+  if (colour_sweeps) {
+    build_friction_colours();
+    store_in_colour_order();
+    build_refresh_lists();
+  }
   build_friction_adjacency();
-  if (colour_sweeps) build_friction_colours();
+}
+
+// the contacts moved into the coloured sweeps' order (colour, then key: by_colour), so that
+// the sweeps run through memory in sequence; every sum on a grain runs in its partners'
+// order, so nothing else changes
+void PairBedloadRestitution::store_in_colour_order()
+{
+  const size_t n = fcontacts.size();
+  f_sorted_contacts.resize(n);
+  f_sorted_info.resize(n);
+  for (size_t e = 0; e < n; e++) {
+    f_sorted_contacts[e] = fcontacts[fadj.by_colour[e]];
+    f_sorted_info[e] = finfo[fadj.by_colour[e]];
+    fadj.by_colour[e] = static_cast<int>(e);
+  }
+  fcontacts.swap(f_sorted_contacts);
+  finfo.swap(f_sorted_info);
 }
 
 // the sweeps' colours: each contact's, ordered by its key; each grain's contacts of each
@@ -460,14 +481,70 @@ int PairBedloadRestitution::friction_solve(double tolerance, bool &converged)
     MPI_Allreduce(&local, &global, 1, MPI_DOUBLE, MPI_MAX, world);
     return global;
   };
-  const int sweeps = colour_sweeps
-      ? BEDLOAD::coloured_sweeps(fcontacts, fadj, s, f_colour_active, max_iterations, tolerance,
-                                 exchange, reduce_max, residual, done)
-      : BEDLOAD::friction_sweeps(fcontacts, fadj, s, atom->nlocal + atom->nghost, max_iterations,
+  // after colour k: on one rank, only the periodic images that k changed and contacts use
+  // (copies of their owners' rows, as the forward communication would give them)
+  double **v = atom->v;
+  double **omega = atom->omega;
+  auto exchange_colour = [&](int k) {
+    if (!f_refresh_local) {
+      exchange();
+      return;
+    }
+    for (int e = f_refresh_start[k]; e < f_refresh_start[k + 1]; e += 2) {
+      const int ghost = f_refresh[e], owner = f_refresh[e + 1];
+      for (int d = 0; d < 3; d++) {
+        v[ghost][d] = v[owner][d];
+        omega[ghost][d] = omega[owner][d];
+      }
+    }
+  };
+  int sweeps = 0;
+  if (colour_sweeps) {
+    sweeps = BEDLOAD::coloured_sweeps(fcontacts, fadj, s, f_colour_active, max_iterations,
+                                      tolerance, exchange_colour, reduce_max, residual, done);
+    if (f_refresh_local) exchange();    // every ghost as the forward communication leaves it
+  } else {
+    sweeps =
+        BEDLOAD::friction_sweeps(fcontacts, fadj, s, atom->nlocal + atom->nghost, max_iterations,
                                  tolerance, sweep_memory, exchange, reduce_max, residual, done);
+  }
   converged = converged && done;
   exit_residual = residual;
   return sweeps;
+}
+
+/* ----------------------------------------------------------------------
+   on one rank every ghost is a periodic image of a local grain: the ghosts each
+   colour's updates change and the solve reads, with their owners, so that the
+   coloured sweeps copy those rows instead of communicating every ghost after
+   every colour (the same values: the forward communication copies them too)
+------------------------------------------------------------------------- */
+
+void PairBedloadRestitution::build_refresh_lists()
+{
+  f_refresh_local = false;
+  if (comm->nprocs != 1 || atom->map_style == Atom::MAP_NONE) return;
+  const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
+  f_in_contact.assign(static_cast<size_t>(nall - nlocal), 0);
+  for (const FrictionContact &c : fcontacts)
+    for (const int body : {c.a, c.b})
+      if (body >= nlocal) f_in_contact[body - nlocal] = 1;
+  f_refresh_start.assign(BEDLOAD::kSolveColours + 1, 0);
+  f_refresh.clear();
+  for (int k = 0; k < BEDLOAD::kSolveColours; k++) {
+    f_refresh_start[k] = static_cast<int>(f_refresh.size());
+    for (int g = nlocal; g < nall; g++) {
+      if (!f_in_contact[g - nlocal]) continue;
+      const int owner = atom->map(atom->tag[g]);
+      if (owner < 0 || owner >= nlocal) return;    // not an image of a local grain
+      if (f_colour_count[static_cast<size_t>(owner) * BEDLOAD::kSolveColours + k] > 0.0) {
+        f_refresh.push_back(g);
+        f_refresh.push_back(owner);
+      }
+    }
+  }
+  f_refresh_start[BEDLOAD::kSolveColours] = static_cast<int>(f_refresh.size());
+  f_refresh_local = true;
 }
 
 // each local grain keeps its resting contacts' impulses, in the order of its partners' IDs

@@ -243,12 +243,14 @@ int solve(World &world, std::vector<FrictionContact> &contacts, double tolerance
   for (bool &a : active) a = true;
   auto exchange = [] {
   };
+  auto exchange_colour = [](int) {
+  };
   auto reduce = [](double r) {
     return r;
   };
   BEDLOAD::SweepMemory memory;
   const int sweeps = g_coloured
-      ? BEDLOAD::coloured_sweeps(contacts, adj, s, active, cap, tolerance, exchange, reduce,
+      ? BEDLOAD::coloured_sweeps(contacts, adj, s, active, cap, tolerance, exchange_colour, reduce,
                                  residual, converged)
       : BEDLOAD::friction_sweeps(contacts, adj, s, n, cap, tolerance, memory, exchange, reduce,
                                  residual, converged);
