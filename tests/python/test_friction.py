@@ -424,3 +424,44 @@ run"""
     assert capped[-1] == np.count_nonzero(~converged) < capped_budget
     assert sweeps_run.max() > 3
     assert 0.0 < residual[converged].max() <= 1e-4
+
+
+def periodic_landing_scene(steps):
+    """Grains on a lattice falling together onto a flat walton bed in a cell periodic in x
+    and z (so that on one rank every ghost is a periodic image). Every grain is created by
+    itself, at rest, moved off the lattice by a fixed pattern (velocity create would not
+    do: it scales to its temperature by a sum over the ranks), so that neither the state
+    nor the atom IDs depend on the rank count."""
+    grains = [(0.275 + 0.55 * i + 0.01 * ((7 * i + 3 * j + 5 * k) % 5 - 2), 0.6 + 0.55 * j,
+               0.275 + 0.55 * k + 0.01 * ((3 * i + 5 * j + 7 * k) % 5 - 2))
+              for j in range(6) for i in range(7) for k in range(7)]
+    create = "\n".join(f"create_atoms 1 single {x!r} {y!r} {z!r}" for x, y, z in grains)
+    return header(box="0 3.85 -0.5 6 0 3.85") + f"""{create}
+set type 1 diameter {D} density {SIGMA}
+neighbor 0.25 bin
+pair_style bedload/restitution sweeps colours
+pair_coeff * * walton 0.5 0.4 0.0
+fix drag all bedload/drag fluid 1.0 0.01 addedmass 0.5 weight {G} 0 -1 0
+fix bed all bedload/wall flat plane 0.0 contact walton 0.5 0.4 0.0
+fix lid all wall/reflect yhi EDGE
+timestep 1e-3
+run {steps}
+write_dump all custom final.dump id x y z vx vy vz omegax omegay omegaz modify sort id format float %.17g
+"""
+
+
+@pytest.mark.parametrize("nprocs", [2, 4])
+def test_periodic_landing_same_on_any_rank_count(tmp_path, nprocs):
+    """With periodic boundaries one rank copies the periodic images the colours change
+    itself instead of communicating; the landing gives bitwise the states of 2 and 4
+    ranks, which communicate."""
+    text = periodic_landing_scene(300)
+    one = tmp_path / "one"
+    many = tmp_path / "many"
+    one.mkdir()
+    many.mkdir()
+    run_script(one, text)
+    run_script(many, text, nprocs=nprocs)
+    first = (one / "final.dump").read_text().split("ITEM: ATOMS")[1]
+    assert first == (many / "final.dump").read_text().split("ITEM: ATOMS")[1]
+    assert len(first.splitlines()) > 290
