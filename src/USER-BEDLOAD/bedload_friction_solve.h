@@ -386,9 +386,10 @@ int friction_sweeps(std::vector<FrictionContact> &contacts, const SolveAdjacency
 // velocity by more than `tolerance` (velocity) or `max_sweeps`. Within a colour every
 // contact is updated from the velocities before it (Jacobi, masses split by the colour
 // counts), then the steps are applied in by_colour order and exchange(k) brings the v and
-// omega of the ghosts that colour k changed up to date (the caller may bring all); `active`[k] (the same on every rank) skips colours no rank has.
-// reduce_max(x) returns the largest x over all ranks. Returns the sweeps run; `residual`
-// gets the last sweep's largest change, converged false when the cap came first.
+// omega of the ghosts that colour k changed up to date (the caller may bring all);
+// `active`[k] (the same on every rank) skips colours no rank has. reduce_max(x) returns the
+// largest x over all ranks. Returns the sweeps run; `residual` gets the last sweep's largest
+// change, converged false when the cap came first.
 template <class Exchange, class ReduceMax>
 int coloured_sweeps(std::vector<FrictionContact> &contacts, const SolveAdjacency &adj,
                     SolveBodies &s, const bool *active, int max_sweeps, double tolerance,
