@@ -205,7 +205,7 @@ class PairBedloadRestitution : public Pair {
   // build_refresh_lists: per colour, (ghost, owner) pairs to copy after it (one rank only)
   bool f_refresh_local = false;
   std::vector<int> f_refresh_start, f_refresh;
-  std::vector<char> f_in_contact;
+  std::vector<int> f_ghost_owner;
   BEDLOAD::SolveAdjacency fadj;
   BEDLOAD::SweepMemory sweep_memory;
   // each grain's contacts of each colour (local and ghosts), the colours any rank has

@@ -525,19 +525,23 @@ void PairBedloadRestitution::build_refresh_lists()
   f_refresh_local = false;
   if (comm->nprocs != 1 || atom->map_style == Atom::MAP_NONE) return;
   const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
-  f_in_contact.assign(static_cast<size_t>(nall - nlocal), 0);
+  // each ghost a contact reads, with its owner, found once (-1: no contact reads it)
+  f_ghost_owner.assign(static_cast<size_t>(nall - nlocal), -1);
   for (const FrictionContact &c : fcontacts)
-    for (const int body : {c.a, c.b})
-      if (body >= nlocal) f_in_contact[body - nlocal] = 1;
+    for (const int body : {c.a, c.b}) {
+      if (body < nlocal || f_ghost_owner[body - nlocal] >= 0) continue;
+      const int owner = atom->map(atom->tag[body]);
+      if (owner < 0 || owner >= nlocal) return;    // not an image of a local grain
+      f_ghost_owner[body - nlocal] = owner;
+    }
   f_refresh_start.assign(BEDLOAD::kSolveColours + 1, 0);
   f_refresh.clear();
   for (int k = 0; k < BEDLOAD::kSolveColours; k++) {
     f_refresh_start[k] = static_cast<int>(f_refresh.size());
     for (int g = nlocal; g < nall; g++) {
-      if (!f_in_contact[g - nlocal]) continue;
-      const int owner = atom->map(atom->tag[g]);
-      if (owner < 0 || owner >= nlocal) return;    // not an image of a local grain
-      if (f_colour_count[static_cast<size_t>(owner) * BEDLOAD::kSolveColours + k] > 0.0) {
+      const int owner = f_ghost_owner[g - nlocal];
+      if (owner >= 0 &&
+          f_colour_count[static_cast<size_t>(owner) * BEDLOAD::kSolveColours + k] > 0.0) {
         f_refresh.push_back(g);
         f_refresh.push_back(owner);
       }

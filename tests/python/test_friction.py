@@ -297,20 +297,24 @@ write_dump grains custom final.dump id x y z vx vy vz omegax omegay omegaz modif
 """
 
 
+def final_atoms_on(tmp_path, text, nprocs):
+    """The atom rows of final.dump after `text` on 1 rank and on `nprocs` ranks."""
+    rows = []
+    for name, ranks in (("one", 1), ("many", nprocs)):
+        folder = tmp_path / name
+        folder.mkdir()
+        run_script(folder, text, nprocs=ranks)
+        rows.append((folder / "final.dump").read_text().split("ITEM: ATOMS")[1])
+    return rows
+
+
 @pytest.mark.parametrize("nprocs, sweeps", [(2, "jacobi"), (4, "jacobi"), (2, "colours"),
                                             (4, "colours")])
 def test_pour_same_on_any_rank_count(tmp_path, nprocs, sweeps):
     """The same pour gives bitwise the same state on 1 and on several ranks, with either
     kind of sweeps."""
-    text = pour_scene(400, sweeps)
-    one = tmp_path / "one"
-    many = tmp_path / "many"
-    one.mkdir()
-    many.mkdir()
-    run_script(one, text)
-    run_script(many, text, nprocs=nprocs)
-    assert (one / "final.dump").read_text().split("ITEM: ATOMS")[1] == \
-        (many / "final.dump").read_text().split("ITEM: ATOMS")[1]
+    one, many = final_atoms_on(tmp_path, pour_scene(400, sweeps), nprocs)
+    assert one == many
 
 
 @pytest.mark.parametrize("split", ["runs", "restart"])
@@ -455,13 +459,6 @@ def test_periodic_landing_same_on_any_rank_count(tmp_path, nprocs):
     """With periodic boundaries one rank copies the periodic images the colours change
     itself instead of communicating; the landing gives bitwise the states of 2 and 4
     ranks, which communicate."""
-    text = periodic_landing_scene(300)
-    one = tmp_path / "one"
-    many = tmp_path / "many"
-    one.mkdir()
-    many.mkdir()
-    run_script(one, text)
-    run_script(many, text, nprocs=nprocs)
-    first = (one / "final.dump").read_text().split("ITEM: ATOMS")[1]
-    assert first == (many / "final.dump").read_text().split("ITEM: ATOMS")[1]
-    assert len(first.splitlines()) > 290
+    one, many = final_atoms_on(tmp_path, periodic_landing_scene(300), nprocs)
+    assert one == many
+    assert len(one.splitlines()) > 290
