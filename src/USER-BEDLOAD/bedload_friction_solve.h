@@ -40,6 +40,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <limits>
+#include <utility>
 #include <vector>
 
 namespace BEDLOAD {
@@ -193,6 +194,9 @@ BEDLOAD_ALWAYS_INLINE double friction_update(FrictionContact &c, const Vec3 &u)
 struct SolveAdjacency {
   std::vector<int> start, entries, fill;
   std::vector<int> colour_start, by_colour;
+  // the sorts' work: (key, entry) and (key, contact)
+  std::vector<std::pair<double, int>> keyed_entries;
+  std::vector<std::pair<std::uint64_t, int>> keyed_contacts;
 };
 
 template <class Key>
@@ -212,11 +216,17 @@ void build_solve_adjacency(const std::vector<FrictionContact> &contacts, int nlo
     if (c.a < nlocal) adj.entries[adj.fill[c.a]++] = ci + 1;
     if (c.b >= 0 && c.b < nlocal) adj.entries[adj.fill[c.b]++] = -(ci + 1);
   }
-  for (int i = 0; i < nlocal; i++)
-    std::sort(adj.entries.begin() + adj.start[i], adj.entries.begin() + adj.start[i + 1],
-              [&](int p, int q) {
-                return key(i, std::abs(p) - 1) < key(i, std::abs(q) - 1);
-              });
+  // each entry's key found once, then the entries of each body sorted by it (the keys of a
+  // body's contacts are distinct, so the order is the one the keys define)
+  std::vector<std::pair<double, int>> &keyed = adj.keyed_entries;
+  keyed.resize(adj.entries.size());
+  for (int i = 0; i < nlocal; i++) {
+    const int first = adj.start[i], last = adj.start[i + 1];
+    for (int e = first; e < last; e++)
+      keyed[e] = {static_cast<double>(key(i, std::abs(adj.entries[e]) - 1)), adj.entries[e]};
+    std::sort(keyed.begin() + first, keyed.begin() + last);
+    for (int e = first; e < last; e++) adj.entries[e] = keyed[e].second;
+  }
 }
 
 // Colours every contact by its normal, orders the contacts by colour then `key`(contact),
@@ -239,13 +249,14 @@ void build_colour_order(std::vector<FrictionContact> &contacts, int nlocal, int 
   adj.by_colour.resize(contacts.size());
   std::vector<int> &fill = adj.fill;
   fill.assign(adj.colour_start.begin(), adj.colour_start.end() - 1);
+  // the contacts' keys found once, sorted with them (keys are distinct: the order is theirs)
+  std::vector<std::pair<std::uint64_t, int>> &keyed = adj.keyed_contacts;
+  keyed.resize(contacts.size());
   for (int ci = 0; ci < static_cast<int>(contacts.size()); ci++)
-    adj.by_colour[fill[contacts[ci].colour]++] = ci;
+    keyed[fill[contacts[ci].colour]++] = {static_cast<std::uint64_t>(key(ci)), ci};
   for (int k = 0; k < kSolveColours; k++)
-    std::sort(adj.by_colour.begin() + adj.colour_start[k],
-              adj.by_colour.begin() + adj.colour_start[k + 1], [&](int p, int q) {
-                return key(p) < key(q);
-              });
+    std::sort(keyed.begin() + adj.colour_start[k], keyed.begin() + adj.colour_start[k + 1]);
+  for (size_t e = 0; e < keyed.size(); e++) adj.by_colour[e] = keyed[e].second;
 }
 
 // The local bodies of contact c += the effect of its step.

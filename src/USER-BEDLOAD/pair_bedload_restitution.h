@@ -190,12 +190,14 @@ class PairBedloadRestitution : public Pair {
   void check_frictional();
   std::unordered_set<std::uint64_t> f_known_pairs;    // add_overlapping_pairs' keys
   std::vector<BEDLOAD::FrictionContact> fcontacts;
-  struct FrictionInfo {    // what the solve's contacts do not hold themselves
-    std::uint64_t key;     // warm starts: the pair's atom IDs (or the grain's and bed's)
-    double gap;            // surface to surface at the start of the step (length)
-    double e_n, beta0;     // the contact's law
-    double rest;           // rest speed (velocity)
-    BEDLOAD::Vec3 u0;      // contact-point relative velocity before the solve
+  struct FrictionInfo {     // what the solve's contacts do not hold themselves
+    std::uint64_t key;      // warm starts: the pair's atom IDs (or the grain's and bed's)
+    double partner_of_a;    // partner_id as a and as b see it
+    double partner_of_b;
+    double gap;           // surface to surface at the start of the step (length)
+    double e_n, beta0;    // the contact's law
+    double rest;          // rest speed (velocity)
+    BEDLOAD::Vec3 u0;     // contact-point relative velocity before the solve
     bool impacting;
   };
   std::vector<FrictionInfo> finfo;
@@ -205,20 +207,23 @@ class PairBedloadRestitution : public Pair {
   // build_refresh_lists: per colour, (ghost, owner) pairs to copy after it (one rank only)
   bool f_refresh_local = false;
   std::vector<int> f_refresh_start, f_refresh;
-  std::vector<int> f_ghost_owner;
+  std::vector<int> f_ghost_owner, f_refresh_fill;
+  std::vector<double> f_bed_start;    // friction_positions: bed contacts' start (length)
   BEDLOAD::SolveAdjacency fadj;
   BEDLOAD::SweepMemory sweep_memory;
   // each grain's contacts of each colour (local and ghosts), the colours any rank has
   std::vector<double> f_colour_count;
   bool f_colour_active[BEDLOAD::kSolveColours] = {};
   std::vector<double> f_inv_mass, f_inv_inertia;
-  std::vector<double> f_before;    // local grains: v and omega before the solve (6 each)
+  std::vector<double> f_rest, f_speed;    // each grain's rest speed and speed (velocity)
+  std::vector<double> f_before;           // local grains: v and omega before the solve (6 each)
   // the warm starts: each grain's resting contacts of the last step, by partner (an
   // internal fix, so that they move with the grains and go into restart files)
   class FixBedloadContactMemory *contact_memory;
   std::string contact_memory_id() const;
   void find_contact_memory();
   double partner_id(int k, int body) const;
+  static double bed_partner_id(std::uint64_t key);
 
   BEDLOAD::FluidInertia fluid;    // of fix bedload/drag (none: zeros, the grains' own masses)
   BEDLOAD::BedConstraint *bed;    // for grains squeezed against the bed (or none)

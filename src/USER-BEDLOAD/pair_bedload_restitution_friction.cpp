@@ -101,10 +101,15 @@ void PairBedloadRestitution::friction_step()
   const double dt = update->dt;
   f_inv_mass.resize(nall);
   f_inv_inertia.resize(nall);
+  f_rest.resize(nall);
+  f_speed.resize(nall);
   for (int i = 0; i < nall; i++) {
     const bool fixed = frozen(i);
     f_inv_mass[i] = fixed ? 0.0 : 1.0 / inertial_mass(i);
     f_inv_inertia[i] = fixed ? 0.0 : 1.0 / BEDLOAD::sphere_inertia(atom->rmass[i], atom->radius[i]);
+    f_rest[i] = rest_speed(i, i);
+    const double *vi = atom->v[i];
+    f_speed[i] = std::sqrt(vi[0] * vi[0] + vi[1] * vi[1] + vi[2] * vi[2]);
   }
   friction_contacts(kNearFraction);
   friction_targets(true);
@@ -233,8 +238,12 @@ void PairBedloadRestitution::friction_contacts(double margin_fraction)
       if (tag[j] == tag[i] || (frozen(i) && frozen(j))) continue;
       const int a = tag[i] < tag[j] ? i : j, b = tag[i] < tag[j] ? j : i;
       const Vec3 r(x[a][0] - x[b][0], x[a][1] - x[b][1], x[a][2] - x[b][2]);
-      const double distance = r.norm();
       const double reach = radius[a] + radius[b];
+      // most pairs of the list are far: rejected without roots, by a bound on the test
+      // below (|v_a - v_b| <= |v_a| + |v_b|), with a margin for its rounding
+      const double bound = (1.0 + margin_fraction) * reach + 2.0 * dt * (f_speed[a] + f_speed[b]);
+      if (r.squaredNorm() > bound * bound * (1.0 + 1e-12)) continue;
+      const double distance = r.norm();
       const Vec3 n = distance > 0.0 ? Vec3(r / distance) : Vec3(0.0, 1.0, 0.0);
       // the other contacts' impulses can turn the pair's relative motion into an approach
       // in any direction: twice its relative speed over the step bounds what the gap loses
@@ -250,10 +259,12 @@ void PairBedloadRestitution::friction_contacts(double margin_fraction)
       c.mu = mu[type[a]][type[b]];
       FrictionInfo info;
       info.key = pair_key(tag[a], tag[b]);
+      info.partner_of_a = static_cast<double>(tag[b]);
+      info.partner_of_b = static_cast<double>(tag[a]);
       info.gap = gap;
       info.e_n = f_p[type[a]][type[b]];
       info.beta0 = beta0[type[a]][type[b]];
-      info.rest = rest_speed(a, b);
+      info.rest = std::max(f_rest[a], f_rest[b]);
       BEDLOAD::ContactBodies lever;
       lever.lever_a = c.lever_a;
       lever.lever_b = c.lever_b;
@@ -287,10 +298,12 @@ void PairBedloadRestitution::friction_contacts(double margin_fraction)
         // the grain's ID and the bed grain's index (a key no pair of atom IDs has)
         info.key = (static_cast<std::uint64_t>(tag[i]) << 32) ^
             (0xFFFFFFFFULL - (static_cast<std::uint64_t>(near[k].key) & 0x7FFFFFFFULL));
+        info.partner_of_a = bed_partner_id(info.key);
+        info.partner_of_b = info.partner_of_a;
         info.gap = near[k].gap;
         info.e_n = law.e_n;
         info.beta0 = law.beta0;
-        info.rest = rest_speed(i, i);
+        info.rest = f_rest[i];
         BEDLOAD::ContactBodies lever;
         lever.lever_a = c.lever_a;
         info.u0 = BEDLOAD::contact_velocity(c.normal, velocity(i), spin(i), Vec3::Zero(),
@@ -358,12 +371,16 @@ void PairBedloadRestitution::build_friction_adjacency()
 }
 
 // contact k's other body as seen from `body` (one of its two): the partner's atom ID, or
-// for the bed -1 - the bed grain's index (as the low half of the contact's key holds it)
+// for the bed -1 - the bed grain's index (bed_partner_id), as friction_contacts set them
 double PairBedloadRestitution::partner_id(int k, int body) const
 {
-  const FrictionContact &c = fcontacts[k];
-  if (c.b < 0) return static_cast<double>(-1 - static_cast<double>(finfo[k].key & 0xFFFFFFFFULL));
-  return static_cast<double>(atom->tag[c.a == body ? c.b : c.a]);
+  return body == fcontacts[k].a ? finfo[k].partner_of_a : finfo[k].partner_of_b;
+}
+
+// a bed contact's partner: -1 - the bed grain's index (as the low half of its key holds it)
+double PairBedloadRestitution::bed_partner_id(std::uint64_t key)
+{
+  return static_cast<double>(-1 - static_cast<double>(key & 0xFFFFFFFFULL));
 }
 
 /* ----------------------------------------------------------------------
@@ -534,20 +551,29 @@ void PairBedloadRestitution::build_refresh_lists()
       if (owner < 0 || owner >= nlocal) return;    // not an image of a local grain
       f_ghost_owner[body - nlocal] = owner;
     }
-  f_refresh_start.assign(BEDLOAD::kSolveColours + 1, 0);
-  f_refresh.clear();
-  for (int k = 0; k < BEDLOAD::kSolveColours; k++) {
-    f_refresh_start[k] = static_cast<int>(f_refresh.size());
-    for (int g = nlocal; g < nall; g++) {
-      const int owner = f_ghost_owner[g - nlocal];
-      if (owner >= 0 &&
-          f_colour_count[static_cast<size_t>(owner) * BEDLOAD::kSolveColours + k] > 0.0) {
-        f_refresh.push_back(g);
-        f_refresh.push_back(owner);
-      }
-    }
+  // counted, then filled: per colour, the ghosts in increasing index
+  constexpr int colours = BEDLOAD::kSolveColours;
+  f_refresh_start.assign(colours + 1, 0);
+  for (int g = nlocal; g < nall; g++) {
+    const int owner = f_ghost_owner[g - nlocal];
+    if (owner < 0) continue;
+    const double *count = &f_colour_count[static_cast<size_t>(owner) * colours];
+    for (int k = 0; k < colours; k++)
+      if (count[k] > 0.0) f_refresh_start[k + 1] += 2;
   }
-  f_refresh_start[BEDLOAD::kSolveColours] = static_cast<int>(f_refresh.size());
+  for (int k = 0; k < colours; k++) f_refresh_start[k + 1] += f_refresh_start[k];
+  f_refresh.resize(f_refresh_start[colours]);
+  f_refresh_fill.assign(f_refresh_start.begin(), f_refresh_start.end() - 1);
+  for (int g = nlocal; g < nall; g++) {
+    const int owner = f_ghost_owner[g - nlocal];
+    if (owner < 0) continue;
+    const double *count = &f_colour_count[static_cast<size_t>(owner) * colours];
+    for (int k = 0; k < colours; k++)
+      if (count[k] > 0.0) {
+        f_refresh[f_refresh_fill[k]++] = g;
+        f_refresh[f_refresh_fill[k]++] = owner;
+      }
+  }
   f_refresh_local = true;
 }
 
@@ -624,7 +650,8 @@ int PairBedloadRestitution::friction_positions(double &worst)
     for (FrictionContact &c : fcontacts) BEDLOAD::set_split_masses(c, bodies);
   }
   // bed contacts: the gap at the start is measured from the grain's position then
-  std::vector<double> bed_start(fcontacts.size(), 0.0);
+  std::vector<double> &bed_start = f_bed_start;
+  bed_start.assign(fcontacts.size(), 0.0);
   for (size_t k = 0; k < fcontacts.size(); k++)
     if (fcontacts[k].b < 0) {
       const double *xa = x[fcontacts[k].a];
@@ -721,6 +748,9 @@ bool PairBedloadRestitution::add_overlapping_pairs(double allowed)
       Vec3 r = Vec3::Zero();
       for (int d = 0; d < 3; d++) r[d] = x[a][d] + dt * v[a][d] - (x[b][d] + dt * v[b][d]);
       const double reach = atom->radius[a] + atom->radius[b];
+      // most pairs are clear: rejected without a root (with a margin for the rounding)
+      const double closest = reach * (1.0 - allowed);
+      if (r.squaredNorm() > closest * closest * (1.0 + 1e-12)) continue;
       const double distance = r.norm();
       if (distance >= reach * (1.0 - allowed) || distance <= 0.0) continue;
       const std::uint64_t key = pair_key(tag[a], tag[b]);
@@ -739,6 +769,8 @@ bool PairBedloadRestitution::add_overlapping_pairs(double allowed)
       c.lever_b = atom->radius[b];
       FrictionInfo info;
       info.key = key;
+      info.partner_of_a = static_cast<double>(tag[b]);
+      info.partner_of_b = static_cast<double>(tag[a]);
       info.gap = distance - reach;
       info.e_n = info.beta0 = info.rest = 0.0;
       info.u0 = Vec3::Zero();
