@@ -404,7 +404,8 @@ int friction_sweeps(std::vector<FrictionContact> &contacts, const SolveAdjacency
 template <class Exchange, class ReduceMax>
 int coloured_sweeps(std::vector<FrictionContact> &contacts, const SolveAdjacency &adj,
                     SolveBodies &s, const bool *active, int max_sweeps, double tolerance,
-                    Exchange exchange, ReduceMax reduce_max, double &residual, bool &converged)
+                    Exchange exchange, ReduceMax reduce_max, double &residual, bool &converged,
+                    const char *include = nullptr)
 {
   converged = true;
   for (int sweep = 1; sweep <= max_sweeps; sweep++) {
@@ -412,6 +413,18 @@ int coloured_sweeps(std::vector<FrictionContact> &contacts, const SolveAdjacency
     for (int k = 0; k < kSolveColours; k++) {
       if (!active[k]) continue;
       const int first = adj.colour_start[k], last = adj.colour_start[k + 1];
+      if (include) {
+        // a subset of the contacts (the impact stage): the others are not there
+        for (int e = first; e < last; e++) {
+          FrictionContact &c = contacts[adj.by_colour[e]];
+          if (include[adj.by_colour[e]])
+            worst = std::max(worst, friction_update(c, solve_contact_velocity(c, s)));
+        }
+        for (int e = first; e < last; e++)
+          if (include[adj.by_colour[e]]) apply_contact_step(contacts[adj.by_colour[e]], s);
+        exchange(k);
+        continue;
+      }
       for (int e = first; e < last; e++) {
         FrictionContact &c = contacts[adj.by_colour[e]];
         worst = std::max(worst, friction_update(c, solve_contact_velocity(c, s)));

@@ -152,7 +152,8 @@ void PairBedloadRestitution::settings(int narg, char **arg)
                    {"solve", "yes or no"},
                    {"iterations", "an integer N >= 1"},
                    {"rest", "auto or a speed >= 0"},
-                   {"sweeps", "jacobi or colours"}};
+                   {"sweeps", "jacobi or colours"},
+                   {"impact_depth", "all or an integer N >= 0"}};
   std::vector<std::string> given;
   int iarg = 0;
   while (iarg < narg) {
@@ -163,7 +164,7 @@ void PairBedloadRestitution::settings(int narg, char **arg)
     if (!needs)
       error->all(FLERR,
                  "{}: unknown keyword '{}' (valid: rounds, tolerance, frozen, solve, iterations, "
-                 "rest, sweeps)",
+                 "rest, sweeps, impact_depth)",
                  kStyle, keyword);
     if (std::find(given.begin(), given.end(), keyword) != given.end())
       error->all(FLERR, "{}: keyword '{}' is given twice (give each keyword once)", kStyle,
@@ -205,6 +206,12 @@ void PairBedloadRestitution::settings(int narg, char **arg)
         colour_sweeps = true;
       else
         error->all(FLERR, "{}: keyword 'sweeps' needs jacobi or colours, got '{}'", kStyle, choice);
+    } else if (keyword == "impact_depth") {
+      if (strcmp(value, "all") == 0)
+        impact_depth = -1;
+      else
+        impact_depth = static_cast<int>(BEDLOAD::integer_arg(
+            lmp, kStyle, "keyword 'impact_depth' (all, or an integer N >= 0)", value, 0, 1000));
     } else if (keyword == "rest") {
       if (strcmp(value, "auto") == 0) {
         rest_auto = true;
@@ -1287,6 +1294,10 @@ int PairBedloadRestitution::pack_forward_comm(int n, int *list_send, double *buf
     for (int k = 0; k < n; k++) buf[m++] = solve_count[list_send[k]];
     return m;
   }
+  if (comm_mode == COMM_LEVEL) {
+    for (int k = 0; k < n; k++) buf[m++] = f_level[list_send[k]];
+    return m;
+  }
   if (comm_mode == COMM_COLOUR_COUNT) {
     for (int k = 0; k < n; k++) {
       const double *row =
@@ -1358,6 +1369,10 @@ void PairBedloadRestitution::unpack_forward_comm(int n, int first, double *buf)
   double **v = atom->v;
   if (comm_mode == COMM_COUNT) {
     for (int i = first; i < last; i++) solve_count[i] = buf[m++];
+    return;
+  }
+  if (comm_mode == COMM_LEVEL) {
+    for (int i = first; i < last; i++) f_level[i] = buf[m++];
     return;
   }
   if (comm_mode == COMM_COLOUR_COUNT) {

@@ -67,7 +67,8 @@ class PairBedloadRestitution : public Pair {
     COMM_VEL,
     COMM_POS,
     COMM_VEL_OMEGA,
-    COMM_COLOUR_COUNT
+    COMM_COLOUR_COUNT,
+    COMM_LEVEL
   };
   // compute pair outputs (1-based in the doc page)
   enum Output {
@@ -102,6 +103,7 @@ class PairBedloadRestitution : public Pair {
   bool solve_enabled;          // contact solve after the rounds (keyword solve)
   int max_iterations;          // most iterations of each phase of the contact solve
   bool colour_sweeps;          // walton law: Gauss-Seidel over colours (keyword sweeps)
+  int impact_depth = -1;       // walton law: contacts an impact reaches (-1: all; keyword)
   bool rest_auto;              // rest speed from the submerged weight (keyword rest)
   double rest_speed_set;       // rest speed given by the user (velocity)
 
@@ -176,7 +178,8 @@ class PairBedloadRestitution : public Pair {
   void friction_contacts(double margin_fraction);
   void friction_targets(bool restitution);
   void friction_warm_start();
-  int friction_solve(double tolerance, bool &converged);
+  int friction_solve(double tolerance, bool &converged, const char *include = nullptr);
+  int friction_impact_stage(double tolerance, bool &converged);
   void friction_keep_warm();
   double friction_energy();
   void friction_restore();
@@ -208,7 +211,11 @@ class PairBedloadRestitution : public Pair {
   bool f_refresh_local = false;
   std::vector<int> f_refresh_start, f_refresh;
   std::vector<int> f_ghost_owner, f_refresh_fill;
-  std::vector<double> f_bed_start;    // friction_positions: bed contacts' start (length)
+  std::vector<double> f_bed_start;
+  // the impact stage: each grain's hops from an impact, the contacts it solves, their
+  // impulses and the impacts' flags
+  std::vector<double> f_level, f_impact_impulse;
+  std::vector<char> f_include, f_impacting;    // friction_positions: bed contacts' start (length)
   BEDLOAD::SolveAdjacency fadj;
   BEDLOAD::SweepMemory sweep_memory;
   // each grain's contacts of each colour (local and ghosts), the colours any rank has

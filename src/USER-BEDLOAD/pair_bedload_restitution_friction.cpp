@@ -86,6 +86,10 @@ void PairBedloadRestitution::check_frictional()
     error->all(FLERR,
                "pair bedload/restitution: the walton law needs per-atom angular velocity and "
                "torque (atom_style sphere)");
+  if (impact_depth >= 0 && !colour_sweeps)
+    error->all(FLERR,
+               "pair bedload/restitution: keyword 'impact_depth' needs 'sweeps colours' (the "
+               "impact stage sweeps over the colours)");
   frictional = 1;
   BEDLOAD::cite_once(lmp, BEDLOAD::ContactWalton::citation());
 }
@@ -146,9 +150,11 @@ void PairBedloadRestitution::friction_step()
     }
   const double energy_before = friction_energy();
 
-  friction_warm_start();
   bool converged = true;
-  int sweeps = friction_solve(tolerance, converged);
+  int sweeps = 0;
+  if (impact_depth >= 0) sweeps += friction_impact_stage(tolerance, converged);
+  friction_warm_start();
+  sweeps += friction_solve(tolerance, converged);
   if (friction_energy() > energy_before * (1.0 + kEnergyRoundOff)) {
     // simultaneous restitution gained energy: the step again without it (plastic impacts,
     // sticking tangential targets), from a cold start, which cannot gain energy
@@ -167,7 +173,8 @@ void PairBedloadRestitution::friction_step()
   for (size_t k = 0; k < fcontacts.size(); k++) {
     const FrictionContact &c = fcontacts[k];
     if (c.a < nlocal) contacts_here += 1.0;
-    if (c.b < 0 || !finfo[k].impacting || c.impulse_n <= 0.0) continue;
+    const double impact_impulse = impact_depth >= 0 ? f_impact_impulse[k] : c.impulse_n;
+    if (c.b < 0 || !finfo[k].impacting || impact_impulse <= 0.0) continue;
     if (c.a < nlocal) impacts += 1.0;
     if (observer) {
       for (const int g : {c.a, c.b})
@@ -484,7 +491,64 @@ void PairBedloadRestitution::friction_warm_start()
   BEDLOAD::forward_comm(comm, this);
 }
 
-int PairBedloadRestitution::friction_solve(double tolerance, bool &converged)
+/* ----------------------------------------------------------------------
+   the impact stage (keyword impact_depth N): the step's impacts solved first
+   over the contacts within N hops of an impact only (the grains an impact
+   reaches while it lasts), the rest of the network absent; then every
+   contact rests (plastic) in the solve that follows. Hops are counted over
+   grains, the ghosts' from their owners, so the same contacts take part on
+   any ranks. Returns the sweeps.
+------------------------------------------------------------------------- */
+
+int PairBedloadRestitution::friction_impact_stage(double tolerance, bool &converged)
+{
+  const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
+  const size_t n = fcontacts.size();
+  f_impact_impulse.assign(n, 0.0);
+  int here = 0, anywhere = 0;
+  for (size_t k = 0; k < n; k++)
+    if (finfo[k].impacting) here = 1;
+  MPI_Allreduce(&here, &anywhere, 1, MPI_INT, MPI_MAX, world);
+  if (!anywhere) return 0;
+  constexpr double far = 1e30;
+  f_level.assign(nall, far);
+  for (size_t k = 0; k < n; k++) {
+    if (!finfo[k].impacting) continue;
+    const FrictionContact &c = fcontacts[k];
+    if (c.a < nlocal) f_level[c.a] = 0.0;
+    if (c.b >= 0 && c.b < nlocal) f_level[c.b] = 0.0;
+  }
+  comm_mode = COMM_LEVEL;
+  BEDLOAD::forward_comm(comm, this);
+  for (int hop = 1; hop <= impact_depth; hop++) {
+    const double previous = hop - 1;
+    for (size_t k = 0; k < n; k++) {
+      const FrictionContact &c = fcontacts[k];
+      if (c.b < 0) continue;
+      if (f_level[c.a] == previous && c.b < nlocal && f_level[c.b] > hop) f_level[c.b] = hop;
+      if (f_level[c.b] == previous && c.a < nlocal && f_level[c.a] > hop) f_level[c.a] = hop;
+    }
+    BEDLOAD::forward_comm(comm, this);
+  }
+  f_include.assign(n, 0);
+  for (size_t k = 0; k < n; k++) {
+    const FrictionContact &c = fcontacts[k];
+    const double nearest = std::min(f_level[c.a], c.b >= 0 ? f_level[c.b] : far);
+    f_include[k] = finfo[k].impacting || nearest < impact_depth;
+  }
+  const int sweeps = friction_solve(tolerance, converged, f_include.data());
+  // then every contact rests: the impacts are in the velocities
+  f_impacting.resize(n);
+  for (size_t k = 0; k < n; k++) {
+    f_impacting[k] = finfo[k].impacting;
+    f_impact_impulse[k] = fcontacts[k].impulse_n;
+  }
+  friction_targets(false);
+  for (size_t k = 0; k < n; k++) finfo[k].impacting = f_impacting[k] != 0;
+  return sweeps;
+}
+
+int PairBedloadRestitution::friction_solve(double tolerance, bool &converged, const char *include)
 {
   BEDLOAD::SolveBodies s = solve_bodies();
   double residual = 0.0;
@@ -517,8 +581,9 @@ int PairBedloadRestitution::friction_solve(double tolerance, bool &converged)
   };
   int sweeps = 0;
   if (colour_sweeps) {
-    sweeps = BEDLOAD::coloured_sweeps(fcontacts, fadj, s, f_colour_active, max_iterations,
-                                      tolerance, exchange_colour, reduce_max, residual, done);
+    sweeps =
+        BEDLOAD::coloured_sweeps(fcontacts, fadj, s, f_colour_active, max_iterations, tolerance,
+                                 exchange_colour, reduce_max, residual, done, include);
     if (f_refresh_local) exchange();    // every ghost as the forward communication leaves it
   } else {
     sweeps =

@@ -64,6 +64,8 @@ ATOMIC = [("atom_style", "atom_style atomic"), ("set type * diameter", "mass * 1
 PS = "pair bedload/restitution: "
 FC = "fix bedload/collisions: "
 INT_ROUNDS = "keyword 'rounds' must be an integer from 1 to 1000000000, got "
+DEPTH = ("keyword 'impact_depth' (all, or an integer N >= 0) must be an integer from 0 to "
+         "1000, got ")
 INT_ITER = "keyword 'iterations' must be an integer from 1 to 1000000, got "
 TOL = "keyword 'tolerance' (a fraction of r_i + r_j) must be a number >= 0 and < 0.5, got "
 REST = "keyword 'rest' (auto, or a speed) must be a finite number >= 0, got "
@@ -112,6 +114,15 @@ BAD = [
     ("sweeps-gauss", pair("sweeps gauss"),
      PS + "keyword 'sweeps' needs jacobi or colours, got 'gauss'"),
     ("sweeps-missing", pair("sweeps"), PS + "keyword 'sweeps' needs jacobi or colours"),
+    # impact_depth (the walton law's impact stage)
+    ("impact-depth-negative", pair("sweeps colours impact_depth -1"), PS + DEPTH + "'-1'"),
+    ("impact-depth-too-deep", pair("sweeps colours impact_depth 1001"), PS + DEPTH + "'1001'"),
+    ("impact-depth-text", pair("sweeps colours impact_depth some"), PS + DEPTH + "'some'"),
+    ("impact-depth-missing", pair("impact_depth"),
+     PS + "keyword 'impact_depth' needs all or an integer N >= 0"),
+    ("impact-depth-jacobi", pair("impact_depth 1") + coeff("* * walton 0.5 0.4 0.0"),
+     PS + "keyword 'impact_depth' needs 'sweeps colours' (the impact stage sweeps over the "
+     "colours)"),
     # solve, frozen, unknown
     ("solve-maybe", pair("solve maybe"), PS + "keyword 'solve' needs yes or no, got 'maybe'"),
     ("solve-missing", pair("solve"), PS + "keyword 'solve' needs yes or no"),
@@ -128,7 +139,7 @@ BAD = [
      + [(FLUID, "fix fluid grains bedload/drag fluid 1.0 0.01 drag off addedmass 0")],
      PS + "group 'bed' of keyword 'frozen' no longer exists"),
     ("unknown-keyword", pair("speed 3"), PS + "unknown keyword 'speed' (valid: rounds, "
-     "tolerance, frozen, solve, iterations, rest, sweeps)"),
+     "tolerance, frozen, solve, iterations, rest, sweeps, impact_depth)"),
     ("keyword-case", pair("Rounds 5"), PS + "unknown keyword 'Rounds'"),
     # -- pair_coeff
     ("e-above-1", coeff("* * 1.2 0.8"), PS + E_P + "'1.2'"),

@@ -271,6 +271,43 @@ write_dump all custom final.dump id omegax omegay omegaz modify format float %.1
                                atol=IMPACT_ATOL * scale * ma)
 
 
+# a grain (speed v) striking the end of a resting chain of four touching grains, all equal,
+# frictionless, e_n = 0.5, no weight: with impact_depth N the impact meets the first N + 1
+# grains of the chain as one body of mass M = (N + 1) m (the impactor leaves at
+# v (m - e_n M) / (m + M), they at v (1 + e_n) m / (m + M)); then every contact is plastic,
+# so the chain's grains share the momentum and an impactor that catches up joins them (its
+# gap, 1e-9 cm, may close within the step: 1e-5 cm/s).
+# (impactor, chain) final speeds in units of v.
+CHAIN_SPEEDS = {"0": (0.2, 0.2), "1": (0.0, 0.25), "2": (-0.125, 0.28125), "3": (-0.2, 0.3),
+                "all": (-0.2, 0.3)}
+CHAIN_RTOL = 1e-5          # the solve's stopping rule: 1e-6 of the impact's approach
+
+
+@pytest.mark.parametrize("depth", sorted(CHAIN_SPEEDS))
+def test_impact_depth_on_a_chain(tmp_path, depth):
+    """keyword impact_depth: how far into a resting chain an impact reaches, against the
+    closed form of a rigid cluster followed by plastic contacts; momentum conserved."""
+    speed = 10.0
+    chain = [2.5, 3.0, 3.5, 4.0]
+    text = header(boundary="p p p") + f"""create_atoms 1 single {2.0 - 1e-9!r} 5 0
+""" + "\n".join(f"create_atoms 1 single {x!r} 5 0" for x in chain) + f"""
+set type 1 diameter {D} density {SIGMA}
+set atom 1 vx {speed}
+pair_style bedload/restitution sweeps colours impact_depth {depth}
+pair_coeff * * walton 0.5 0.0 0.0
+fix drag all bedload/drag fluid {RHO_DRY} 0.01 drag off addedmass 0
+timestep 1e-4
+run 1
+print "V $(vx[1]:%.17g) $(vx[2]:%.17g) $(vx[3]:%.17g) $(vx[4]:%.17g) $(vx[5]:%.17g)"
+"""
+    out = run_script(tmp_path, text).stdout
+    got = np.array(next(line for line in out.splitlines() if line.startswith("V ")).split()[1:],
+                   float) / speed
+    impactor, grains = CHAIN_SPEEDS[depth]
+    np.testing.assert_allclose(got, [impactor] + [grains] * 4, rtol=0, atol=CHAIN_RTOL)
+    assert got.sum() == pytest.approx(1.0, abs=1e-12)
+
+
 def pour_scene(steps, sweeps="jacobi"):
     """Grains poured from a narrow lattice onto a frozen rough bottom in a closed box (no
     periodic boundaries: shrink-wrapped, so grains that roll off the bottom stay in it), mu =
@@ -430,7 +467,7 @@ run"""
     assert 0.0 < residual[converged].max() <= 1e-4
 
 
-def periodic_landing_scene(steps):
+def periodic_landing_scene(steps, impact_depth="all"):
     """Grains on a lattice falling together onto a flat walton bed in a cell periodic in x
     and z (so that on one rank every ghost is a periodic image). Every grain is created by
     itself, at rest, moved off the lattice by a fixed pattern (velocity create would not
@@ -443,7 +480,7 @@ def periodic_landing_scene(steps):
     return header(box="0 3.85 -0.5 6 0 3.85") + f"""{create}
 set type 1 diameter {D} density {SIGMA}
 neighbor 0.25 bin
-pair_style bedload/restitution sweeps colours
+pair_style bedload/restitution sweeps colours impact_depth {impact_depth}
 pair_coeff * * walton 0.5 0.4 0.0
 fix drag all bedload/drag fluid 1.0 0.01 addedmass 0.5 weight {G} 0 -1 0
 fix bed all bedload/wall flat plane 0.0 contact walton 0.5 0.4 0.0
@@ -454,11 +491,11 @@ write_dump all custom final.dump id x y z vx vy vz omegax omegay omegaz modify s
 """
 
 
-@pytest.mark.parametrize("nprocs", [2, 4])
-def test_periodic_landing_same_on_any_rank_count(tmp_path, nprocs):
+@pytest.mark.parametrize("nprocs, impact_depth", [(2, "all"), (4, "all"), (2, "1"), (4, "2")])
+def test_periodic_landing_same_on_any_rank_count(tmp_path, nprocs, impact_depth):
     """With periodic boundaries one rank copies the periodic images the colours change
     itself instead of communicating; the landing gives bitwise the states of 2 and 4
-    ranks, which communicate."""
-    one, many = final_atoms_on(tmp_path, periodic_landing_scene(300), nprocs)
+    ranks, which communicate. With an impact stage, its hops are counted across ranks."""
+    one, many = final_atoms_on(tmp_path, periodic_landing_scene(300, impact_depth), nprocs)
     assert one == many
     assert len(one.splitlines()) > 290
