@@ -13,6 +13,7 @@ iterations); the ratios are to the soft run of the same mu and seed.
 
 Usage: PYTHONPATH=python /usr/bin/python3 bench/dense_landing.py [--mu 0 0.4]
        [--iterations 10 20 50] [--seeds 482748] [--steps 1500] [--dt 1e-3] [--sweeps colours]
+       [--impact-depth all]
        [--out bench/results/dense_landing]
 """
 
@@ -75,6 +76,8 @@ def main():
     parser.add_argument("--steps", type=int, default=1500, help="hard-contact steps")
     parser.add_argument("--dt", type=float, default=HARD_STEP, help="hard-contact step (s)")
     parser.add_argument("--sweeps", default="colours", choices=("colours", "jacobi"))
+    parser.add_argument("--impact-depth", nargs="+", default=["all"],
+                        help="pair keyword impact_depth (all, or N >= 0; needs colours)")
     parser.add_argument("--out", default=str(REPO / "bench" / "results" / "dense_landing"))
     parser.add_argument("--analyse", action="store_true",
                         help="no runs: the final states again from the dumps of --out's "
@@ -106,11 +109,13 @@ def main():
             print(f"mu {mu:g} seed {seed} soft: {soft['cpu_per_simulated_s']:.1f} s per "
                   f"simulated s, phi {soft['solid_fraction']:.4f}, height "
                   f"{soft['height'] / DIAMETER:.2f} d", flush=True)
-            for budget in args.iterations:
-                hard = run(HARD, out / f"hard_mu{mu:g}_it{budget}_{seed}",
+            for depth, budget in ((d, b) for d in args.impact_depth for b in args.iterations):
+                reach = "" if depth == "all" else f"_depth{depth}"
+                hard = run(HARD, out / f"hard_mu{mu:g}_it{budget}{reach}_{seed}",
                            {"mu": mu, "seed": seed, "steps": args.steps, "dt": args.dt,
-                            "iterations": budget, "sweeps": args.sweeps})
+                            "iterations": budget, "sweeps": args.sweeps, "depth": depth})
                 step = "" if args.dt == HARD_STEP else f", dt {args.dt:g} s"
+                step += "" if depth == "all" else f", impact_depth {depth}"
                 hard.update(label=f"walton, iterations {budget}{step}",
                             cpu_per_simulated_s=hard["loop_s"] / simulated,
                             cost_ratio=hard["loop_s"] / soft["loop_s"],

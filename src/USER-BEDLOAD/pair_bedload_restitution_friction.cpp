@@ -534,13 +534,13 @@ int PairBedloadRestitution::friction_impact_stage(double tolerance, bool &conver
   for (size_t k = 0; k < n; k++) {
     const FrictionContact &c = fcontacts[k];
     const double nearest = std::min(f_level[c.a], c.b >= 0 ? f_level[c.b] : far);
-    f_include[k] = finfo[k].impacting || nearest < impact_depth;
+    f_include[k] = (finfo[k].impacting || nearest < impact_depth) ? 1 : 0;
   }
   const int sweeps = friction_solve(tolerance, converged, f_include.data());
   // then every contact rests: the impacts are in the velocities
   f_impacting.resize(n);
   for (size_t k = 0; k < n; k++) {
-    f_impacting[k] = finfo[k].impacting;
+    f_impacting[k] = finfo[k].impacting ? 1 : 0;
     f_impact_impulse[k] = fcontacts[k].impulse_n;
   }
   friction_targets(false);

@@ -206,6 +206,8 @@ struct World {
 
 // The sweeps of the solve tests: Jacobi (false) or Gauss-Seidel over colours (true).
 bool g_coloured = false;
+// the contacts the coloured sweeps solve (the impact stage's subset; nullptr: all)
+const char *g_include = nullptr;
 
 class FrictionSolve : public ::testing::TestWithParam<bool> {
  protected:
@@ -251,7 +253,7 @@ int solve(World &world, std::vector<FrictionContact> &contacts, double tolerance
   BEDLOAD::SweepMemory memory;
   const int sweeps = g_coloured
       ? BEDLOAD::coloured_sweeps(contacts, adj, s, active, cap, tolerance, exchange_colour, reduce,
-                                 residual, converged)
+                                 residual, converged, g_include)
       : BEDLOAD::friction_sweeps(contacts, adj, s, n, cap, tolerance, memory, exchange, reduce,
                                  residual, converged);
   EXPECT_TRUE(converged);
@@ -289,6 +291,40 @@ TEST_P(FrictionSolve, IsolatedContactIsWalton)
     EXPECT_NEAR((contacts[0].impulse_n * n + contacts[0].impulse_t - expected).norm(), 0.0,
                 kExact * expected.norm());
   }
+}
+
+// The coloured sweeps over a subset of the contacts (the impact stage of impact_depth): two
+// head-on impacts of equal grains, only the first included. It is Walton's law (e_n = 0.5:
+// the pair exchanges its velocities' halves); the second pair passes through untouched.
+TEST(FrictionSolveSubset, OnlyTheIncludedContactsAct)
+{
+  World world;
+  const int a = world.add(Vec3(0.0, 0.0, 0.0), 1.0, 0.5, false);
+  const int b = world.add(Vec3(1.0, 0.0, 0.0), 1.0, 0.5, false);
+  const int c = world.add(Vec3(5.0, 0.0, 0.0), 1.0, 0.5, false);
+  const int d = world.add(Vec3(6.0, 0.0, 0.0), 1.0, 0.5, false);
+  world.v[a] = Vec3(2.0, 0.0, 0.0);
+  world.v[c] = Vec3(2.0, 0.0, 0.0);
+  std::vector<FrictionContact> contacts(2);
+  for (int k = 0; k < 2; k++) {
+    FrictionContact &contact = contacts[k];
+    contact.a = k == 0 ? b : d;
+    contact.b = k == 0 ? a : c;
+    contact.normal = Vec3(1.0, 0.0, 0.0);
+    contact.lever_a = contact.lever_b = 0.5;
+    contact.target_n = 0.5 * 2.0;    // -e_n u_n0, u_n0 = -2
+  }
+  const char include[2] = {1, 0};
+  g_coloured = true;
+  g_include = include;
+  solve(world, contacts, 1e-13);
+  g_include = nullptr;
+  g_coloured = false;
+  EXPECT_NEAR(world.v[a][0], 0.5, kExact);
+  EXPECT_NEAR(world.v[b][0], 1.5, kExact);
+  EXPECT_EQ(world.v[c][0], 2.0);
+  EXPECT_EQ(world.v[d][0], 0.0);
+  EXPECT_EQ(contacts[1].impulse_n, 0.0);
 }
 
 // A sphere on an incline (the bed: a partner of infinite mass), fluid forces off: the solve

@@ -39,6 +39,7 @@ EXAMPLES = {
     # fall and the energy of test_example_physics.py)
     "landing3d": ("contacts", "in.landing3d", {"t_end": 0.15, "thermo_every": 5}),
     "friction": ("friction", "in.friction", {}),
+    "impact_depth": ("friction", "in.impact_depth", {}),
 }
 RTOL = 1e-6
 MONTHS = "Jan Feb Mar Apr May Jun Jul Aug Sep Oct Nov Dec".split()

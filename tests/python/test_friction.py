@@ -396,6 +396,19 @@ def test_friction_example(tmp_path):
     assert float(re.search(r"at the end (\S+) cm/s", lines[1]).group(1)) == 0.0
 
 
+@pytest.mark.parametrize("depth", ["0", "1", "2", "all"])
+def test_impact_depth_example(tmp_path, depth):
+    """examples/friction/in.impact_depth: the chain's speeds are its printed closed form."""
+    path = example_copy(tmp_path, "friction", "in.impact_depth")
+    out = runner.run("lmp_bedload", path, variables={"depth": depth}).stdout
+    lines = [line for line in out.splitlines() if line.startswith("BEDLOAD ")]
+    assert len(lines) == 2
+    for line in lines:
+        speeds = [float(v) for v in re.findall(r"(-?\d+\.\d+)", line)]
+        *measured, expected = speeds
+        np.testing.assert_allclose(measured, expected, rtol=0, atol=CHAIN_RTOL * 10.0)
+
+
 def test_restart_keeps_the_walton_law(tmp_path):
     """A restart file carries each type pair's law and coefficients: after read_restart
     (pair_coeff not given again) the grain still rolls at (5/7) g' sin(theta)."""
