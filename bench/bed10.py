@@ -20,7 +20,7 @@ with its standard error from 10 blocks, and the kinetic energy at the end.
 
 Usage: PYTHONPATH=python /usr/bin/python3 bench/bed10.py [--ustar 9.0] [--iterations 10 20]
        [--beta0 0.0] [--impact-depth all] [--rest-time 1] [--flow-time 2]
-       [--out bench/results/bed10]
+       [--bottom-seed 11] [--out bench/results/bed10]
 """
 
 import argparse
@@ -120,6 +120,8 @@ def main():
     parser.add_argument("--rest-time", type=float, default=1.0)
     parser.add_argument("--flow-time", type=float, default=2.0)
     parser.add_argument("--settle-steps", type=int, default=3000)
+    parser.add_argument("--bottom-seed", type=int, default=11,
+                        help="seed of the rough bottom's random heights (both models)")
     parser.add_argument("--out", default=str(REPO / "bench" / "results" / "bed10"))
     args = parser.parse_args()
     out = Path(args.out)
@@ -132,7 +134,8 @@ def main():
             (SETTLE_SOFT, soft_restart, out / "settled_soft.dump",
              round(args.settle_steps * HARD_STEP / SOFT_STEP), "pair granular")):
         runner.run("lmp_bedload", script, timeout=7200,
-                   variables={"steps": steps, "restart": saved, "dump": dump},
+                   variables={"steps": steps, "restart": saved, "dump": dump,
+                              "bottom_seed": args.bottom_seed},
                    extra_args=("-log", str(dump.with_suffix(".log")), "-screen", "none"))
         beds[label] = bed_of(dump)
         bed = beds[label]
