@@ -413,23 +413,18 @@ int coloured_sweeps(std::vector<FrictionContact> &contacts, const SolveAdjacency
     for (int k = 0; k < kSolveColours; k++) {
       if (!active[k]) continue;
       const int first = adj.colour_start[k], last = adj.colour_start[k + 1];
-      if (include) {
-        // a subset of the contacts (the impact stage): the others are not there
-        for (int e = first; e < last; e++) {
-          FrictionContact &c = contacts[adj.by_colour[e]];
-          if (include[adj.by_colour[e]])
-            worst = std::max(worst, friction_update(c, solve_contact_velocity(c, s)));
-        }
-        for (int e = first; e < last; e++)
-          if (include[adj.by_colour[e]]) apply_contact_step(contacts[adj.by_colour[e]], s);
-        exchange(k);
-        continue;
+      // with `include`, a subset of the contacts (the impact stage): the others are not there
+      for (int e = first; e < last; e++) {
+        const int ci = adj.by_colour[e];
+        if (include && !include[ci]) continue;
+        worst =
+            std::max(worst, friction_update(contacts[ci], solve_contact_velocity(contacts[ci], s)));
       }
       for (int e = first; e < last; e++) {
-        FrictionContact &c = contacts[adj.by_colour[e]];
-        worst = std::max(worst, friction_update(c, solve_contact_velocity(c, s)));
+        const int ci = adj.by_colour[e];
+        if (include && !include[ci]) continue;
+        apply_contact_step(contacts[ci], s);
       }
-      for (int e = first; e < last; e++) apply_contact_step(contacts[adj.by_colour[e]], s);
       exchange(k);
     }
     residual = reduce_max(worst);

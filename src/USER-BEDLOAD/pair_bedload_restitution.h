@@ -211,11 +211,11 @@ class PairBedloadRestitution : public Pair {
   bool f_refresh_local = false;
   std::vector<int> f_refresh_start, f_refresh;
   std::vector<int> f_ghost_owner, f_refresh_fill;
-  std::vector<double> f_bed_start;
+  std::vector<double> f_bed_start;    // friction_positions: bed contacts' start (length)
   // the impact stage: each grain's hops from an impact, the contacts it solves, their
   // impulses and the impacts' flags
   std::vector<double> f_level, f_impact_impulse;
-  std::vector<char> f_include, f_impacting;    // friction_positions: bed contacts' start (length)
+  std::vector<char> f_include, f_impacting;
   BEDLOAD::SolveAdjacency fadj;
   BEDLOAD::SweepMemory sweep_memory;
   // each grain's contacts of each colour (local and ghosts), the colours any rank has
