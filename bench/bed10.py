@@ -34,8 +34,7 @@ import numpy as np
 REPO = Path(__file__).resolve().parents[1]
 
 from bedload import runner  # noqa: E402
-from bedload.readers import DumpFile  # noqa: E402
-from dense_state import bed_state  # noqa: E402  (bench/, the script's own folder)
+from dense_state import dump_bed_state  # noqa: E402  (bench/, the script's own folder)
 
 SETTLE = REPO / "bench" / "in.bed10_settle"
 SETTLE_SOFT = REPO / "bench" / "in.bed10_settle_soft"
@@ -97,11 +96,7 @@ def run(script, folder, variables, simulated):
 def bed_of(dump):
     """The bed at the end of a run: bulk solid fraction, surface height (cm) and the datum
     of a log law half a diameter below the surface."""
-    frame = DumpFile(dump)[-1]
-    grains = frame["type"] == 1
-    x, y, z = (frame[c][grains] for c in ("x", "y", "z"))
-    box = tuple(tuple(row) for row in frame.box)
-    state = bed_state(x, y, z, DIAMETER, box, floor=DIAMETER)
+    state = dump_bed_state(dump, DIAMETER, floor=DIAMETER, grain_type=1)
     # bed_state's height is above the floor (the bottom grains' top, y = d)
     surface = state["height"] + DIAMETER
     return dict(state, surface=surface, datum=surface - 0.5 * DIAMETER)

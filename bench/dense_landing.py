@@ -26,8 +26,7 @@ from pathlib import Path
 REPO = Path(__file__).resolve().parents[1]
 
 from bedload import runner  # noqa: E402
-from bedload.readers import DumpFile  # noqa: E402
-from dense_state import bed_state  # noqa: E402  (bench/, the script's own folder)
+from dense_state import dump_bed_state  # noqa: E402  (bench/, the script's own folder)
 
 HARD = REPO / "bench" / "in.dense_landing"
 SOFT = REPO / "bench" / "in.dense_landing_soft"
@@ -37,12 +36,6 @@ DIAMETER = 0.5         # cm
 LOOP = re.compile(r"^Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps", re.M)
 MEAN = re.compile(r"^MEAN contacts (\S+) vsweeps (\S+) psweeps (\S+) overlap (\S+)", re.M)
 END = re.compile(r"^END unconverged (\S+) fallbacks (\S+) missed (\S+)", re.M)
-
-
-def final_state(dump):
-    frame = DumpFile(dump)[-1]
-    box = tuple(tuple(row) for row in frame.box)
-    return bed_state(frame["x"], frame["y"], frame["z"], DIAMETER, box)
 
 
 def run(script, folder, variables):
@@ -63,7 +56,7 @@ def run(script, folder, variables):
                       psweeps=float(mean[3]), mean_overlap=float(mean[4]))
     if end:
         result.update(unconverged=float(end[1]), fallbacks=float(end[2]), missed=float(end[3]))
-    result.update(final_state(folder / "final.dump"))
+    result.update(dump_bed_state(folder / "final.dump", DIAMETER))
     return result
 
 
@@ -89,7 +82,7 @@ def main():
         results = json.loads((out / "dense_landing.json").read_text())
         soft = {}
         for r in results:
-            r.update(final_state(r["out"]))
+            r.update(dump_bed_state(r["out"], DIAMETER))
             if "cost_ratio" not in r:
                 soft[(r["mu"], r["seed"])] = r
             else:

@@ -3,7 +3,7 @@ the solid-fraction profile phi(y) with each sphere's volume split exactly betwee
 slabs it spans, the bulk solid fraction, the bed's height (where phi falls to half the
 bulk value), and the largest overlap of any two grains.
 
-Usage as a module: from dense_state import bed_state; or
+Usage as a module: from dense_state import bed_state, dump_bed_state; or
        PYTHONPATH=python /usr/bin/python3 bench/dense_state.py DUMP [--diameter 0.5]
 """
 
@@ -76,15 +76,23 @@ def worst_overlap(points, diameter, box):
     return float(max(0.0, (diameter - np.linalg.norm(gap, axis=1).min()) / diameter))
 
 
+def dump_bed_state(dump, diameter, floor=0.0, grain_type=None):
+    """bed_state of a dump's last frame (x, y, z and the box), of the atoms of `grain_type`
+    only where one is given (a type column needed then)."""
+    from bedload.readers import DumpFile
+    frame = DumpFile(dump)[-1]
+    chosen = slice(None) if grain_type is None else frame["type"] == grain_type
+    x, y, z = (frame[c][chosen] for c in ("x", "y", "z"))
+    box = tuple(tuple(row) for row in frame.box)
+    return bed_state(x, y, z, diameter, box, floor=floor)
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("dump")
     parser.add_argument("--diameter", type=float, default=0.5)
     args = parser.parse_args()
-    from bedload import readers
-    frame = readers.read_frames(args.dump)[-1]
-    box = tuple(tuple(row) for row in frame.box)
-    print(bed_state(frame["x"], frame["y"], frame["z"], args.diameter, box))
+    print(dump_bed_state(args.dump, args.diameter))
 
 
 if __name__ == "__main__":
